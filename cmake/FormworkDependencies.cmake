@@ -1,0 +1,47 @@
+# SPDX-License-Identifier: MIT
+# All find_package calls, in the order that works with Debian 12's packages.
+# Python first: left alone, CMake may pick up a pyenv shim instead of Debian's python3.11.
+if(FORMWORK_BUILD_PYTHON OR FORMWORK_BUILD_GUI)
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3.11)
+    set(Python_EXECUTABLE /usr/bin/python3.11)
+  endif()
+  find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module Development.Embed)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED CONFIG)
+find_package(Ceres 2.1 REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# CHOLMOD has no CMake config: wrap it in our own target (not SuiteSparse::*, which Ceres'
+# finder overwrites).
+find_path(FORMWORK_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(FORMWORK_CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(FORMWORK_SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(formwork_cholmod INTERFACE)
+target_include_directories(formwork_cholmod SYSTEM INTERFACE ${FORMWORK_CHOLMOD_INCLUDE_DIR})
+target_link_libraries(formwork_cholmod INTERFACE ${FORMWORK_CHOLMOD_LIBRARY}
+                      ${FORMWORK_SUITESPARSECONFIG_LIBRARY})
+
+# Ceres is a static library: it is linked into formwork_engine only. Plugins and tests see its
+# headers through this target and resolve its symbols from the engine.
+add_library(formwork_ceres_headers INTERFACE)
+get_target_property(_ceres_includes Ceres::ceres INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(formwork_ceres_headers SYSTEM INTERFACE ${_ceres_includes})
+find_package(glog CONFIG QUIET)
+if(TARGET glog::glog)
+  target_link_libraries(formwork_ceres_headers INTERFACE glog::glog)
+endif()
+
+if(FORMWORK_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+if(FORMWORK_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+endif()

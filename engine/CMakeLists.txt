@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: MIT
+# formwork_engine: the shared library with everything but the GUI (no Qt here).
+configure_file(include/formwork/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/formwork/version.h
+               @ONLY)
+
+file(GLOB FORMWORK_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+add_library(formwork_engine SHARED ${FORMWORK_ENGINE_SOURCES})
+add_library(Formwork::engine ALIAS formwork_engine)
+target_include_directories(formwork_engine PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(formwork_engine
+  PUBLIC Eigen3::Eigen OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json
+         formwork_ceres_headers spdlog::spdlog fmt::fmt
+  PRIVATE Ceres::ceres formwork_cholmod TBB::tbb ${CMAKE_DL_LIBS})
+target_compile_definitions(formwork_engine PUBLIC _USE_MATH_DEFINES)
+target_compile_options(formwork_engine PRIVATE -Wall -Wextra)
+set_target_properties(formwork_engine PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  INSTALL_RPATH "$ORIGIN")
+
+install(TARGETS formwork_engine LIBRARY DESTINATION lib)
+install(DIRECTORY include/formwork DESTINATION include FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/formwork/version.h DESTINATION include/formwork)
