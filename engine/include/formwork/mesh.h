@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 // OpenMesh requires its IO header before the mesh kernel.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
@@ -36,9 +37,11 @@ class Mesh {
 
   /// Builds a mesh from arrays. Throws formwork::Error if an index is out of range, a face
   /// repeats a vertex, a coordinate is not finite, or a face would make an edge non-manifold.
-  /// `where` names the source in error messages.
+  /// `where` names the source in error messages. If `rejected_faces` is given, faces that
+  /// OpenMesh cannot add (non-manifold edge or vertex) are skipped and listed there instead.
   static Mesh FromArrays(const Positions& positions, const FaceIndices& faces,
-                         const std::string& where = "mesh");
+                         const std::string& where = "mesh",
+                         std::vector<int>* rejected_faces = nullptr);
 
   int num_vertices() const { return static_cast<int>(mesh_.n_vertices()); }
   int num_faces() const { return static_cast<int>(mesh_.n_faces()); }
