@@ -1,0 +1,83 @@
+# SPDX-License-Identifier: MIT
+# Smoke tests of formwork-gui. The rendering test runs under Xvfb (Debian's VTK has no
+# offscreen backend) and checks the saved PNG with a stdlib-only Python checker; the command
+# line cases run with no display at all, which they must not need.
+if(NOT TARGET formwork-gui)
+  return()
+endif()
+
+if(Python_EXECUTABLE)
+  set(_python ${Python_EXECUTABLE})
+else()
+  find_program(FORMWORK_GUI_TEST_PYTHON python3.11 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+  set(_python ${FORMWORK_GUI_TEST_PYTHON})
+endif()
+set(_gui $<TARGET_FILE:formwork-gui>)
+set(_case ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/run_cli_case.py)
+
+# --- Command line, without a display -----------------------------------------------------
+# A mesh file that exists but ends before its vertices do.
+set(_broken_mesh ${CMAKE_CURRENT_BINARY_DIR}/broken.off)
+file(WRITE ${_broken_mesh} "OFF\n4 2 0\n0 0 0\n1 0 0\n")
+set(_missing_mesh ${CMAKE_CURRENT_BINARY_DIR}/no_such_mesh.off)
+set(_unwritten_png ${CMAKE_CURRENT_BINARY_DIR}/must_not_exist.png)
+
+add_test(NAME gui.bad_mesh.missing
+         COMMAND ${_case} --nonzero --stderr-one-line --stderr-contains no_such_mesh.off
+                 --absent ${_unwritten_png}
+                 -- ${_gui} ${_missing_mesh} --screenshot ${_unwritten_png})
+add_test(NAME gui.bad_mesh.truncated
+         COMMAND ${_case} --nonzero --stderr-one-line --stderr-contains broken.off
+                 --absent ${_unwritten_png}
+                 -- ${_gui} ${_broken_mesh} --screenshot ${_unwritten_png})
+add_test(NAME gui.help
+         COMMAND ${_case} --exit-code 0 --stdout-contains=--screenshot --stdout-contains=--size
+                 -- ${_gui} --help)
+add_test(NAME gui.usage.bad_size
+         COMMAND ${_case} --exit-code 2 --stderr-one-line --stderr-contains=--size
+                 -- ${_gui} --size 12 ${_missing_mesh})
+add_test(NAME gui.usage.screenshot_without_mesh
+         COMMAND ${_case} --exit-code 2 --stderr-one-line --stderr-contains MESH
+                 -- ${_gui} --screenshot ${_unwritten_png})
+set_tests_properties(gui.bad_mesh.missing gui.bad_mesh.truncated gui.help gui.usage.bad_size
+                     gui.usage.screenshot_without_mesh PROPERTIES
+  TIMEOUT 60
+  # No DISPLAY proves these paths never need an X server.
+  ENVIRONMENT_MODIFICATION "DISPLAY=unset:;QT_QPA_PLATFORM=unset:")
+
+# --- Rendering under Xvfb -----------------------------------------------------------------
+find_program(FORMWORK_XVFB_RUN xvfb-run)
+if(NOT FORMWORK_XVFB_RUN)
+  message(STATUS "Formwork: xvfb-run not found; GUI rendering tests are skipped")
+  return()
+endif()
+if(NOT FORMWORK_HAVE_MESHES)
+  return()
+endif()
+
+set(_screenshot ${CMAKE_CURRENT_BINARY_DIR}/bunny00.png)
+set(_screenshot_size 800x600)
+# Removing the previous PNG first keeps the checker from passing on a stale file.
+add_test(NAME gui.screenshot.bunny00.clean
+         COMMAND ${CMAKE_COMMAND} -E rm -f ${_screenshot})
+add_test(NAME gui.screenshot.bunny00
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 ${_gui} ${FORMWORK_MESH_DIR}/bunny00.off
+                 --screenshot ${_screenshot} --size ${_screenshot_size})
+add_test(NAME gui.screenshot.bunny00.check
+         COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_screenshot}
+                 --size ${_screenshot_size} --min-colours 200 --min-mesh-fraction 0.05)
+set_tests_properties(gui.screenshot.bunny00.clean PROPERTIES
+  FIXTURES_SETUP gui_bunny00_clean)
+set_tests_properties(gui.screenshot.bunny00 PROPERTIES
+  FIXTURES_REQUIRED gui_bunny00_clean
+  FIXTURES_SETUP gui_bunny00_png
+  TIMEOUT 120
+  # xvfb-run -a picks a free display number by trial; parallel Xvfb starts can race for one.
+  # Other Xvfb tests should take the same lock.
+  RESOURCE_LOCK xvfb
+  # The default xcb platform: "offscreen" renders VTK black.
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+set_tests_properties(gui.screenshot.bunny00.check PROPERTIES
+  FIXTURES_REQUIRED gui_bunny00_png
+  TIMEOUT 60)
