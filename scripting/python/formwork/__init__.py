@@ -1,0 +1,89 @@
+# SPDX-License-Identifier: MIT
+"""Formwork: constraint-based surface processing, from Python.
+
+The same engine calls the CLI and the GUI make, on numpy arrays:
+
+- ``Mesh``: a manifold triangle mesh with named per-vertex and per-face attributes
+  (``Mesh(vertices, faces)`` from a #V x 3 float64 and a #F x 3 integer array).
+- Files: ``read_mesh``, ``write_mesh``, ``read_raw_mesh``, ``inspect`` (OFF, OBJ, PLY, STL) and
+  ``find_mesh_defects``.
+- Geometry (``face_areas``, ``barycentric_vertex_areas``, ``inner_angles``, ``face_normals``,
+  ``vertex_normals``, ``edge_lengths``, ``signed_dihedral_angles``, ``bounding_box``,
+  ``surface_area``) and topology (``boundary_loops``, ``connected_components``, ``genus``).
+- Fixture meshes with known geometry: ``icosphere``, ``uv_sphere``, ``cylinder``, ``torus``,
+  ``plane_grid``, ``surface_of_revolution``.
+- Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
+  ``panel_type``.
+
+Every engine failure raises ``formwork.Error`` (a ``ValueError``) whose message names where the
+problem is (file and line, argument, parameter) and what it is.
+
+Example::
+
+    import formwork
+    sphere = formwork.icosphere(radius=0.5, subdivisions=4)
+    print(formwork.surface_area(sphere), formwork.genus(sphere))
+"""
+
+# The compiled extension holds the docstrings; this package only gives it its public name.
+# Names are listed explicitly (not `import *`) so editors and linters see them; a test checks
+# that the list covers every public name of the extension.
+from formwork._formwork import (  # noqa: F401  (re-exports)
+    Error,
+    Mesh,
+    __version__,
+    # files
+    find_mesh_defects,
+    inspect,
+    read_mesh,
+    read_raw_mesh,
+    write_mesh,
+    # geometry
+    barycentric_vertex_areas,
+    bounding_box,
+    edge_lengths,
+    face_areas,
+    face_normals,
+    inner_angles,
+    signed_dihedral_angles,
+    surface_area,
+    vertex_normals,
+    # topology
+    boundary_loops,
+    connected_components,
+    genus,
+    # fixture meshes
+    cylinder,
+    icosphere,
+    plane_grid,
+    surface_of_revolution,
+    torus,
+    uv_sphere,
+    # plugins
+    energy_block,
+    energy_blocks,
+    load_plugins,
+    panel_type,
+    panel_types,
+    plugins,
+)
+
+__all__ = [
+    "Error", "Mesh",
+    "find_mesh_defects", "inspect", "read_mesh", "read_raw_mesh", "write_mesh",
+    "barycentric_vertex_areas", "bounding_box", "edge_lengths", "face_areas", "face_normals",
+    "inner_angles", "signed_dihedral_angles", "surface_area", "vertex_normals",
+    "boundary_loops", "connected_components", "genus",
+    "cylinder", "icosphere", "plane_grid", "surface_of_revolution", "torus", "uv_sphere",
+    "energy_block", "energy_blocks", "load_plugins", "panel_type", "panel_types", "plugins",
+]
+
+# Show the public names in reprs, help() and tracebacks (formwork.Mesh, not
+# formwork._formwork.Mesh). Built-in functions may refuse the assignment; that only affects
+# how they print.
+for _name in __all__:
+    try:
+        setattr(globals()[_name], "__module__", __name__)
+    except (AttributeError, TypeError):
+        pass
+del _name

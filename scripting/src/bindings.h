@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// Internal to the Python module: the Bind* functions module.cc calls, one per bound concept,
+// and the numpy <-> Eigen checks they share. Not a public header.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <pybind11/pybind11.h>
+
+#include "formwork/mesh.h"
+
+namespace formwork::python {
+
+namespace py = pybind11;
+
+void BindError(py::module_& m);
+void BindMesh(py::module_& m);
+void BindMeshIo(py::module_& m);
+void BindGeometry(py::module_& m);
+void BindTopology(py::module_& m);
+void BindGenerators(py::module_& m);
+void BindPlugins(py::module_& m);
+
+// pybind11's Eigen caster rejects a wrongly shaped array with a generic TypeError listing the
+// overloads; these converters instead throw formwork::Error naming the argument and the shape
+// that was given, so the message says what to fix. `what` names the argument.
+
+/// Any array-like of numbers with shape (#V, 3), converted to float64.
+Positions PositionsFromArray(const py::handle& object, const std::string& what);
+/// An integer array-like with shape (#F, 3); values must fit 32-bit indices (range against #V is
+/// checked by the engine, which knows #V).
+FaceIndices FaceIndicesFromArray(const py::handle& object, const std::string& what);
+/// A one-dimensional array-like of numbers with `expected_size` entries, converted to float64.
+Eigen::VectorXd VectorFromArray(const py::handle& object, const std::string& what,
+                                Eigen::Index expected_size);
+
+/// A Python str from engine text, which is UTF-8 except possibly for file names taken from the
+/// file system: undecodable bytes are replaced rather than turning an error into another one.
+py::str Utf8(const std::string& text);
+
+/// The Python value (dict, list, str, int, float, bool, None) of a JSON document, through its
+/// text and Python's json module: exact, and the same data the CLI prints with --json.
+py::object JsonToPython(const nlohmann::json& json);
+
+}  // namespace formwork::python

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+// Checked conversions from numpy array-likes to the engine's Eigen types, and from engine text
+// and JSON to Python objects (see bindings.h).
+#include <cstdint>
+#include <limits>
+#include <sstream>
+
+#include <pybind11/numpy.h>
+
+#include "bindings.h"
+#include "formwork/error.h"
+
+namespace formwork::python {
+namespace {
+
+std::string ShapeText(const py::array& array) {
+  std::ostringstream out;
+  out << "(";
+  for (py::ssize_t i = 0; i < array.ndim(); ++i) {
+    out << (i ? ", " : "") << array.shape(i);
+  }
+  out << (array.ndim() == 1 ? ",)" : ")");
+  return out.str();
+}
+
+py::array AsArray(const py::handle& object, const std::string& what) {
+  py::array array = py::array::ensure(object);
+  if (!array) {
+    throw Error(what, "expected an array of numbers, got " +
+                          std::string(py::str(py::type::handle_of(object).attr("__name__"))));
+  }
+  return array;
+}
+
+void CheckRows3(const py::array& array, const std::string& what, const char* rows) {
+  if (array.ndim() != 2 || array.shape(1) != 3) {
+    throw Error(what, std::string("expected an array of shape (") + rows + ", 3), got shape " +
+                          ShapeText(array));
+  }
+}
+
+}  // namespace
+
+Positions PositionsFromArray(const py::handle& object, const std::string& what) {
+  py::array array = AsArray(object, what);
+  CheckRows3(array, what, "#V");
+  auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
+  if (!values) throw Error(what, "cannot convert " + std::string(py::str(array.dtype())) +
+                                     " values to float64");
+  Positions positions(values.shape(0), 3);
+  std::copy(values.data(), values.data() + values.size(), positions.data());
+  return positions;
+}
+
+FaceIndices FaceIndicesFromArray(const py::handle& object, const std::string& what) {
+  py::array array = AsArray(object, what);
+  CheckRows3(array, what, "#F");
+  // Casting floats would silently truncate 1.7 to 1; only an empty array may be float (that is
+  // what numpy gives for np.zeros((0, 3)) or an empty list).
+  const char kind = array.dtype().kind();
+  if (kind != 'i' && kind != 'u' && array.size() != 0) {
+    throw Error(what, "expected integer vertex indices, got dtype " +
+                          std::string(py::str(array.dtype())));
+  }
+  auto values = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(array);
+  if (!values) throw Error(what, "cannot convert the indices to integers");
+  FaceIndices faces(values.shape(0), 3);
+  const std::int64_t* data = values.data();
+  for (py::ssize_t i = 0; i < values.size(); ++i) {
+    if (data[i] < std::numeric_limits<int>::min() || data[i] > std::numeric_limits<int>::max()) {
+      throw Error(what, "face " + std::to_string(i / 3) + " references vertex " +
+                            std::to_string(data[i]) + ", which is out of range");
+    }
+    faces.data()[i] = static_cast<int>(data[i]);
+  }
+  return faces;
+}
+
+Eigen::VectorXd VectorFromArray(const py::handle& object, const std::string& what,
+                                Eigen::Index expected_size) {
+  py::array array = AsArray(object, what);
+  if (array.ndim() != 1 || array.shape(0) != expected_size) {
+    throw Error(what, "expected an array of shape (" + std::to_string(expected_size) +
+                          ",), got shape " + ShapeText(array));
+  }
+  auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
+  if (!values) throw Error(what, "cannot convert " + std::string(py::str(array.dtype())) +
+                                     " values to float64");
+  Eigen::VectorXd vector(values.shape(0));
+  std::copy(values.data(), values.data() + values.size(), vector.data());
+  return vector;
+}
+
+py::str Utf8(const std::string& text) {
+  PyObject* str = PyUnicode_DecodeUTF8(text.data(), static_cast<Py_ssize_t>(text.size()),
+                                       "replace");
+  if (!str) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(str);
+}
+
+py::object JsonToPython(const nlohmann::json& json) {
+  // The replace handler keeps a file name with invalid UTF-8 from failing the dump.
+  const std::string text = json.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return py::module_::import("json").attr("loads")(py::str(text));
+}
+
+}  // namespace formwork::python
