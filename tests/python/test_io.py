@@ -217,3 +217,19 @@ def test_paths_may_be_str_or_pathlike(tmp_path):
     formwork.write_mesh(sphere, pathlib.PurePath(tmp_path / "b.ply"))
     assert formwork.read_mesh(str(tmp_path / "a.ply")).num_vertices == 42
     assert formwork.read_mesh(tmp_path / "b.ply").num_vertices == 42
+
+
+def test_ply_writes_attributes_only_when_asked(tmp_path):
+    sphere = formwork.icosphere(1.0, 1)
+    sphere.set_vertex_attribute("weight", np.arange(42.0))
+    sphere.set_face_attribute("segment", np.zeros(80))
+    formwork.write_mesh(sphere, tmp_path / "with.ply")
+    formwork.write_mesh(sphere, tmp_path / "without.ply", write_attributes=False)
+    header = (tmp_path / "with.ply").read_text().split("end_header")[0]
+    assert re.search(r"element vertex 42\n(property .*\n)*property \w+ weight\n", header), header
+    assert re.search(r"element face 80\n(property .*\n)*property \w+ segment\n", header), header
+    plain = (tmp_path / "without.ply").read_text().split("end_header")[0]
+    assert "weight" not in plain and "segment" not in plain
+    for name in ("with.ply", "without.ply"):
+        back = formwork.read_mesh(tmp_path / name)
+        np.testing.assert_array_equal(back.faces, sphere.faces)
