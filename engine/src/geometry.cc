@@ -120,8 +120,8 @@ Eigen::VectorXd SignedDihedralAngles(const Mesh& mesh) {
     if (length == 0.0) continue;
     edge /= length;
     // The face of heh lies to the left of the edge (counter-clockwise): on a convex crease the
-    // normal turns from n0 to n1 clockwise about the edge direction, so the sign is flipped.
-    angles[eh.idx()] = -std::atan2(n0.cross(n1).dot(edge), n0.dot(n1));
+    // normal turns from n0 to n1 counter-clockwise about the edge direction.
+    angles[eh.idx()] = std::atan2(n0.cross(n1).dot(edge), n0.dot(n1));
   }
   return angles;
 }

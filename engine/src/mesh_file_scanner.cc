@@ -105,20 +105,26 @@ Eigen::Vector3d CheckCoordinates(const std::vector<std::string>& tokens, size_t 
   return p;
 }
 
-void CheckIndex(long index, long num_vertices, const std::string& where, int polygon) {
+// `first_index` is how the format counts: 0 for OFF and PLY, 1 for OBJ.
+void CheckIndex(long index, long num_vertices, const std::string& where, int polygon,
+                int first_index = 0) {
   if (index < 0 || index >= num_vertices) {
     throw Error(where, fmt::format("face {} references vertex {}, but the file has {} vertices "
-                                   "(indices 0 to {})",
-                                   polygon, index, num_vertices, num_vertices - 1));
+                                   "(indices {} to {})",
+                                   polygon, index + first_index, num_vertices, first_index,
+                                   num_vertices - 1 + first_index));
   }
 }
 
+// The start of a line for an error message, or "(binary data)" if it is not printable text.
 std::string Excerpt(const std::string& line) {
-  std::string out = line.substr(0, 40);
-  for (char& c : out) {
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+  const std::string out = line.substr(0, 40);
+  for (char c : out) {
+    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) {
+      return "(binary data)";
+    }
   }
-  return out;
+  return "'" + out + "'";
 }
 
 // ---------------------------------------------------------------------------------------- OFF
@@ -131,7 +137,7 @@ ScannedElements ScanOff(const std::string& path, const std::string& contents) {
   const std::string keyword = header[0];
   if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0) {
     throw Error(SourceLocation(path, head.number[0]),
-                fmt::format("not an OFF file: header is '{}', expected 'OFF'", Excerpt(head.text[0])));
+                fmt::format("not an OFF file: header is {}, expected 'OFF'", Excerpt(head.text[0])));
   }
   if (keyword.find('4') != std::string::npos || keyword.find('n') != std::string::npos) {
     throw Error(SourceLocation(path, head.number[0]),
@@ -226,13 +232,13 @@ ScannedElements ScanObj(const std::string& path, const std::string& contents) {
       }
       scanned.polygon_lines.push_back(lines.number[i]);
     } else if (kind.size() > 12 || kind.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos) {
-      throw Error(where, fmt::format("not an OBJ statement: '{}'", Excerpt(lines.text[i])));
+      throw Error(where, fmt::format("not an OBJ statement: {}", Excerpt(lines.text[i])));
     }
   }
   if (scanned.vertex_lines.empty()) throw Error(path, "not a mesh: the OBJ file has no vertices ('v' lines)");
   const long nv = static_cast<long>(scanned.vertex_lines.size());
   for (const auto& pending : indices) {
-    CheckIndex(pending.index, nv, SourceLocation(path, pending.line), pending.polygon);
+    CheckIndex(pending.index, nv, SourceLocation(path, pending.line), pending.polygon, 1);
   }
   scanned.num_vertices = static_cast<int>(nv);
   scanned.num_polygons = static_cast<int>(scanned.polygon_lines.size());
@@ -365,10 +371,13 @@ ScannedElements ScanStl(const std::string& path, const std::string& contents) {
     const bool looks_ascii = contents.compare(0, 5, "solid") == 0 &&
                              contents.find("facet") != std::string::npos;
     if (!looks_ascii || expected == contents.size()) {
-      if (contents.size() < expected) {
-        throw Error(path, fmt::format("truncated: binary STL header declares {} triangles "
-                                      "({} bytes), the file has {} bytes",
-                                      count, expected, contents.size()));
+      if (contents.size() != expected) {
+        // A size far off is not a truncated STL but another kind of file.
+        const bool truncated = contents.size() < expected && expected < 2 * contents.size();
+        throw Error(path, fmt::format("{}: a binary STL file with the {} triangles its header "
+                                      "declares has {} bytes, this one has {}",
+                                      truncated ? "truncated" : "not an STL file", count,
+                                      expected, contents.size()));
       }
       if (count == 0) throw Error(path, "not a mesh: the binary STL file has no triangles");
       scanned.binary = true;
@@ -393,6 +402,7 @@ ScannedElements ScanStl(const std::string& path, const std::string& contents) {
   const TextLines lines = SplitLines(contents, false);
   int vertices_in_facet = 0;
   int triangle = 0;
+  bool in_facet = false;
   bool ended = false;
   for (size_t i = 0; i < lines.text.size(); ++i) {
     const std::vector<std::string> tokens = Tokens(lines.text[i]);
@@ -402,15 +412,21 @@ ScannedElements ScanStl(const std::string& path, const std::string& contents) {
       ++vertices_in_facet;
     } else if (tokens[0] == "facet") {
       vertices_in_facet = 0;
+      in_facet = true;
       scanned.polygon_lines.push_back(lines.number[i]);
     } else if (tokens[0] == "endfacet") {
       if (vertices_in_facet != 3) {
         throw Error(where, fmt::format("triangle {} has {} vertices, expected 3", triangle, vertices_in_facet));
       }
       ++triangle;
+      in_facet = false;
     } else if (tokens[0] == "endsolid") {
       ended = true;
     }
+  }
+  if (in_facet) {
+    throw Error(SourceLocation(path, lines.number.back()),
+                fmt::format("truncated: the file ends inside triangle {}", triangle));
   }
   if (triangle == 0) throw Error(path, "not a mesh: the STL file has no triangles");
   if (!ended) {
@@ -421,6 +437,17 @@ ScannedElements ScanStl(const std::string& path, const std::string& contents) {
 }
 
 }  // namespace
+
+std::string StripHashComments(const std::string& contents) {
+  const TextLines lines = SplitLines(contents, true);
+  std::string stripped;
+  stripped.reserve(contents.size());
+  for (const std::string& line : lines.text) {
+    stripped += line;
+    stripped += '\n';
+  }
+  return stripped;
+}
 
 ScannedElements ScanMeshFile(const std::string& path, const std::string& contents, MeshFormat format) {
   if (contents.find_first_not_of(" \t\r\n") == std::string::npos) {

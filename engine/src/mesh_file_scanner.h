@@ -26,4 +26,7 @@ struct ScannedElements {
 /// empty file, wrong format, truncation, a non-finite coordinate or an index out of range.
 ScannedElements ScanMeshFile(const std::string& path, const std::string& contents, MeshFormat format);
 
+/// `contents` with '#' comments and blank lines removed (lines otherwise unchanged).
+std::string StripHashComments(const std::string& contents);
+
 }  // namespace formwork::internal

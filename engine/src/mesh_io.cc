@@ -28,23 +28,36 @@ namespace {
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<OpenMeshTraits>;
 
 // Records every vertex and polygon exactly as the reader delivers them. The scratch PolyMesh
-// the base class fills is discarded: it would duplicate vertices of non-manifold faces, while
-// Formwork wants to see (and report) those faces.
+// the base class fills is discarded: for a non-manifold face it adds duplicate vertices, while
+// Formwork wants to see (and report) such faces. So reader handles (scratch indices) are mapped
+// to file order.
 class RecordingImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
  public:
   explicit RecordingImporter(PolyMesh& scratch) : ImporterT<PolyMesh>(scratch) {}
 
   OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3f& p) override {
-    points_.emplace_back(p[0], p[1], p[2]);
-    return ImporterT<PolyMesh>::add_vertex(p);
+    return Record(ImporterT<PolyMesh>::add_vertex(p), Eigen::Vector3d(p[0], p[1], p[2]));
   }
   OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3d& p) override {
-    points_.emplace_back(p[0], p[1], p[2]);
-    return ImporterT<PolyMesh>::add_vertex(p);
+    return Record(ImporterT<PolyMesh>::add_vertex(p), Eigen::Vector3d(p[0], p[1], p[2]));
+  }
+  // The PLY reader adds a vertex first and sets its point afterwards.
+  OpenMesh::VertexHandle add_vertex() override {
+    return Record(ImporterT<PolyMesh>::add_vertex(), Eigen::Vector3d::Zero());
+  }
+  void set_point(OpenMesh::VertexHandle vh, const OpenMesh::Vec3f& p) override {
+    const int index = RawIndex(vh);
+    if (index >= 0) points_[index] = Eigen::Vector3d(p[0], p[1], p[2]);
+    ImporterT<PolyMesh>::set_point(vh, p);
   }
   OpenMesh::FaceHandle add_face(const OpenMesh::IO::BaseImporter::VHandles& indices) override {
     std::vector<int> polygon;
-    for (const auto& vh : indices) polygon.push_back(vh.idx());
+    for (const auto& vh : indices) {
+      // A handle the reader made up itself is an index beyond the file's vertices: keep it
+      // out of range so the range check below reports it.
+      const int raw = RawIndex(vh);
+      polygon.push_back(raw >= 0 ? raw : std::max<int>(vh.idx(), static_cast<int>(points_.size())));
+    }
     polygons_.push_back(std::move(polygon));
     return ImporterT<PolyMesh>::add_face(indices);
   }
@@ -53,8 +66,21 @@ class RecordingImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
   const std::vector<std::vector<int>>& polygons() const { return polygons_; }
 
  private:
+  OpenMesh::VertexHandle Record(OpenMesh::VertexHandle vh, const Eigen::Vector3d& p) {
+    if (vh.idx() >= static_cast<int>(raw_of_scratch_.size())) raw_of_scratch_.resize(vh.idx() + 1, -1);
+    raw_of_scratch_[vh.idx()] = static_cast<int>(points_.size());
+    points_.push_back(p);
+    return vh;
+  }
+  // -1 for handles the reader never got from add_vertex (out of range in the file).
+  int RawIndex(OpenMesh::VertexHandle vh) const {
+    return vh.idx() >= 0 && vh.idx() < static_cast<int>(raw_of_scratch_.size())
+               ? raw_of_scratch_[vh.idx()] : -1;
+  }
+
   std::vector<Eigen::Vector3d> points_;
   std::vector<std::vector<int>> polygons_;
+  std::vector<int> raw_of_scratch_;
 };
 
 std::string ReadWholeFile(const std::string& path) {
@@ -102,9 +128,16 @@ RawMesh ReadRawMesh(const std::string& path) {
   PolyMesh scratch;
   RecordingImporter importer(scratch);
   OpenMesh::IO::Options options;
-  if (!OpenMesh::IO::IOManager().read(path, importer, options)) {
-    throw Error(path, "the mesh reader could not parse the file");
+  bool parsed = false;
+  if (format == MeshFormat::kOff && !scanned.binary) {
+    // OpenMesh's OFF reader stops at '#' comment lines, which the OFF format allows (CGAL's
+    // data has them): hand it the text without comments.
+    std::istringstream stream(internal::StripHashComments(contents));
+    parsed = OpenMesh::IO::IOManager().read(stream, "off", importer, options);
+  } else {
+    parsed = OpenMesh::IO::IOManager().read(path, importer, options);
   }
+  if (!parsed) throw Error(path, "the mesh reader could not parse the file");
 
   RawMesh raw;
   raw.path = path;
