@@ -10,10 +10,15 @@ target_include_directories(formwork_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# Debian's libceres.a is compiled with -fvisibility=hidden: its symbols become local in the
+# engine and cannot be re-exported, so plugins and tests could not resolve them (dlopen fails
+# with "undefined symbol: _ZTIN5ceres12CostFunctionE"). Link the shared libceres.so.3 of the
+# same Debian build instead: one copy of Ceres in the process, visible to everyone.
+find_library(FORMWORK_CERES_SHARED_LIBRARY NAMES libceres.so.3 ceres REQUIRED)
 target_link_libraries(formwork_engine
   PUBLIC Eigen3::Eigen OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json
-         formwork_ceres_headers spdlog::spdlog fmt::fmt
-  PRIVATE Ceres::ceres formwork_cholmod TBB::tbb ${CMAKE_DL_LIBS})
+         formwork_ceres_headers ${FORMWORK_CERES_SHARED_LIBRARY} spdlog::spdlog fmt::fmt
+  PRIVATE formwork_cholmod TBB::tbb ${CMAKE_DL_LIBS})
 target_compile_definitions(formwork_engine PUBLIC _USE_MATH_DEFINES)
 target_compile_options(formwork_engine PRIVATE -Wall -Wextra)
 set_target_properties(formwork_engine PROPERTIES
