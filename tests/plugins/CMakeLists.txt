@@ -33,4 +33,11 @@ formwork_add_gtest(plugin_registry_test SOURCES plugin_registry_test.cc)
 
 formwork_add_gtest(plugin_loader_test SOURCES plugin_loader_test.cc)
 target_compile_definitions(plugin_loader_test PRIVATE FORMWORK_FAKE_PLUGIN_DIR="${FAKE_PLUGIN_DIR}")
-add_dependencies(plugin_loader_test ${_fake_targets})
+add_dependencies(plugin_loader_test ${_fake_targets} energy_position panel_plane)
+
+formwork_add_gtest(energy_position_test SOURCES energy_position_test.cc
+                   LIBRARIES formwork_ceres_headers)
+add_dependencies(energy_position_test energy_position)
+
+formwork_add_gtest(panel_plane_test SOURCES panel_plane_test.cc)
+add_dependencies(panel_plane_test panel_plane)
