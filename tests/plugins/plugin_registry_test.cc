@@ -59,7 +59,9 @@ TEST(PluginRegistrar, RejectsMalformedIds) {
     PluginRegistrar registrar;
     const std::string message = ErrorOf([&] { registrar.AddEnergyBlock(Energy(id)); });
     EXPECT_NE(message, "") << "accepted id '" << id << "'";
-    if (!id.empty()) EXPECT_NE(message.find("'" + id + "'"), std::string::npos) << message;
+    if (!id.empty()) {
+      EXPECT_NE(message.find("'" + id + "'"), std::string::npos) << message;
+    }
     EXPECT_TRUE(registrar.energy_blocks().empty());
     EXPECT_NE(ErrorOf([&] { registrar.AddPanelType(Panel(id)); }), "") << id;
   }
