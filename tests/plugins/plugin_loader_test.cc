@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 #include <string>
+#include <thread>
 
 #include "formwork/plugin_loader.h"
 #include "formwork/version.h"
@@ -224,6 +226,23 @@ TEST(PluginLoader, GlobalRegistryLoadsTheBuildTreeOnce) {
   EXPECT_GE(modules, 2u);
   GlobalPluginRegistry();
   EXPECT_EQ(GlobalPluginLoadReport().modules.size(), modules);
+}
+
+TEST(PluginLoader, GlobalRegistryIsLoadedOnceAcrossThreads) {
+  std::vector<const PluginRegistry*> seen(4, nullptr);
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < seen.size(); ++i) {
+    threads.emplace_back([&seen, i] { seen[i] = &GlobalPluginRegistry(); });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (const PluginRegistry* registry : seen) EXPECT_EQ(registry, seen[0]);
+  ASSERT_NE(seen[0], nullptr);
+  EXPECT_NE(seen[0]->FindEnergyBlock("energy.position"), nullptr);
+  // The first load already registered everything: no module appears twice.
+  std::set<std::string> names;
+  for (const LoadedModule& loaded : GlobalPluginLoadReport().modules) {
+    EXPECT_TRUE(names.insert(loaded.name).second) << loaded.name;
+  }
 }
 
 }  // namespace
