@@ -29,8 +29,9 @@ target_include_directories(formwork_cholmod SYSTEM INTERFACE ${FORMWORK_CHOLMOD_
 target_link_libraries(formwork_cholmod INTERFACE ${FORMWORK_CHOLMOD_LIBRARY}
                       ${FORMWORK_SUITESPARSECONFIG_LIBRARY})
 
-# Ceres is a static library: it is linked into formwork_engine only. Plugins and tests see its
-# headers through this target and resolve its symbols from the engine.
+# Ceres' headers for plugins and tests. The engine links Debian's shared libceres (see
+# engine/CMakeLists.txt): the static libceres.a is built with hidden visibility, so plugins could
+# not resolve its symbols through the engine.
 add_library(formwork_ceres_headers INTERFACE)
 get_target_property(_ceres_includes Ceres::ceres INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(formwork_ceres_headers SYSTEM INTERFACE ${_ceres_includes})

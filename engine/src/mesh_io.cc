@@ -275,7 +275,7 @@ void WriteMesh(const Mesh& mesh, const std::string& path, const MeshWriteOptions
       write_options += OpenMesh::IO::Options::Custom;
     }
   }
-  // 17 significant digits round-trip doubles exactly in text formats.
+  // 17 digits print the float32 OpenMesh writes without adding further rounding.
   const bool written = OpenMesh::IO::write_mesh(copy, temporary.string(), write_options, 17);
   if (!written) {
     fs::remove(temporary, error);

@@ -54,7 +54,8 @@ struct MeshWriteOptions {
 };
 
 /// Writes a mesh (format by extension) to a temporary file next to `path` and renames it, so a
-/// failed write never leaves a partial file. Throws formwork::Error if `path` exists and
+/// failed write never leaves a partial file. Points are stored in single precision (OpenMesh's
+/// writers round to float32: relative error below 6e-8); reading is in double precision. Throws formwork::Error if `path` exists and
 /// `allow_overwrite` is false, or if the write fails.
 void WriteMesh(const Mesh& mesh, const std::string& path, const MeshWriteOptions& options = {});
 
