@@ -1,9 +1,10 @@
 # SPDX-License-Identifier: MIT
 # formwork-gui: a Qt5 + VTK viewer on top of formwork_engine. This folder is the only place in
 # Formwork that includes Qt; everything it shows comes from the same engine calls the CLI uses.
-find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets OpenGL)
+# GLOBAL: the imported targets must also resolve in tests/gui, which links formwork_gui_core.
+find_package(Qt5 5.15 REQUIRED GLOBAL COMPONENTS Widgets OpenGL)
 # Listing the components keeps VTK's config from searching for MPI, HDF5, Java and its Python.
-find_package(VTK 9.1 REQUIRED COMPONENTS
+find_package(VTK 9.1 REQUIRED GLOBAL COMPONENTS
   CommonCore           # vtkPoints, vtkDoubleArray, vtkFloatArray, vtkIdTypeArray
   CommonDataModel      # vtkPolyData, vtkCellArray
   RenderingCore        # vtkRenderer, vtkActor, vtkPolyDataMapper, vtkLightKit, vtkCamera
@@ -11,24 +12,34 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   InteractionStyle     # vtkInteractorStyleTrackballCamera
   GUISupportQt)        # QVTKOpenGLNativeWidget
 
-add_executable(formwork-gui
+# Everything but main() is a static library, so the widget tests in tests/gui link the very code
+# the application runs.
+add_library(formwork_gui_core STATIC
   command_line.cc
-  main.cc
   main_window.cc
   mesh_to_vtk.cc
   mesh_view.cc
   screenshot.cc
   trackball_style.cc)
-target_link_libraries(formwork-gui PRIVATE formwork_engine Qt5::Widgets Qt5::OpenGL
+target_include_directories(formwork_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(formwork_gui_core PUBLIC formwork_engine Qt5::Widgets Qt5::OpenGL
                       ${VTK_LIBRARIES})
 # QT_NO_KEYWORDS: Qt's `slots` macro breaks Python.h, and an embedded console may join later.
-target_compile_definitions(formwork-gui PRIVATE QT_NO_KEYWORDS)
-target_compile_options(formwork-gui PRIVATE -Wall -Wextra)
-set_target_properties(formwork-gui PROPERTIES
+target_compile_definitions(formwork_gui_core PUBLIC QT_NO_KEYWORDS)
+target_compile_options(formwork_gui_core PRIVATE -Wall -Wextra)
+# FORMWORK_VTK_MODULES: the VTK modules above, for vtk_module_autoinit on targets elsewhere
+# (tests/gui) that link this library.
+set_target_properties(formwork_gui_core PROPERTIES
   AUTOMOC ON
-  INSTALL_RPATH "$ORIGIN/../lib")
+  FORMWORK_VTK_MODULES "${VTK_LIBRARIES}")
+
+add_executable(formwork-gui main.cc)
+target_link_libraries(formwork-gui PRIVATE formwork_gui_core)
+target_compile_options(formwork-gui PRIVATE -Wall -Wextra)
+set_target_properties(formwork-gui PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
 # Registers the OpenGL2 and interaction-style factory overrides; without it VTK hands out
-# abstract base classes and the first render segfaults.
-vtk_module_autoinit(TARGETS formwork-gui MODULES ${VTK_LIBRARIES})
+# abstract base classes and the first render segfaults. The definitions it adds are PRIVATE,
+# so every target with VTK rendering code needs it (tests linking formwork_gui_core too).
+vtk_module_autoinit(TARGETS formwork_gui_core formwork-gui MODULES ${VTK_LIBRARIES})
 
 install(TARGETS formwork-gui RUNTIME DESTINATION bin)

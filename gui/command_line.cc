@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Command-line parsing for formwork-gui with QCommandLineParser, done on the raw argv: the
 // parser's parse() needs no application object, only helpText() does (it reads the program
-// name from QCoreApplication), so a short-lived QCoreApplication is made for --help alone.
+// name from QCoreApplication), so a short-lived QCoreApplication is made for --help alone
+// when none exists.
 #include "command_line.h"
+
+#include <optional>
 
 #include <QCommandLineOption>
 #include <QCommandLineParser>
@@ -76,7 +79,10 @@ CommandLine ParseCommandLine(int argc, char** argv) {
   if (parser.isSet(help_option)) {
     CommandLine result;
     result.exit_now = true;
-    QCoreApplication help_app(argc, argv);
+    // Only when there is no application yet: a second one would replace, then clear, the
+    // instance pointer of the first.
+    std::optional<QCoreApplication> help_app;
+    if (QCoreApplication::instance() == nullptr) help_app.emplace(argc, argv);
     result.message = parser.helpText();
     return result;
   }

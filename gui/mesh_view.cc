@@ -70,13 +70,6 @@ void MeshView::SetMesh(const formwork::Mesh& mesh) {
   ResetView();
 }
 
-void MeshView::ClearMesh() {
-  mapper_->RemoveAllInputConnections(0);
-  actor_->VisibilityOff();
-  has_mesh_ = false;
-  Redraw();
-}
-
 void MeshView::ResetView() {
   vtkCamera* camera = renderer_->GetActiveCamera();
   camera->SetFocalPoint(0.0, 0.0, 0.0);

@@ -23,13 +23,16 @@ class MeshView : public QVTKOpenGLNativeWidget {
   /// Shows `mesh` (replacing the previous one) and resets the camera to fit it.
   /// The view keeps its own VTK copy of the geometry; `mesh` may go away afterwards.
   void SetMesh(const formwork::Mesh& mesh);
-  /// Removes the mesh; the view shows only the background.
-  void ClearMesh();
   bool has_mesh() const { return has_mesh_; }
 
   /// Looks at the mesh from the front (down -z, y up) from a distance at which its bounding
   /// sphere fills the view.
   void ResetView();
+
+  /// The renderer holding the mesh actor, for props added on top (overlays) and for tests.
+  vtkRenderer* renderer() const { return renderer_; }
+  /// The mesh actor: its property sets the surface look.
+  vtkActor* actor() const { return actor_; }
 
   /// The preferred size of the view; the main window sizes itself around it.
   void set_preferred_size(const QSize& size) { preferred_size_ = size; updateGeometry(); }

@@ -51,10 +51,29 @@ if(NOT FORMWORK_XVFB_RUN)
   message(STATUS "Formwork: xvfb-run not found; GUI rendering tests are skipped")
   return()
 endif()
+
+# Widget-level tests of the GUI's parts (one gtest executable, run whole under Xvfb: gtest
+# test discovery would start it without a display).
+find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
+add_executable(gui_widgets_test gui_widgets_test.cc)
+target_link_libraries(gui_widgets_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
+set_target_properties(gui_widgets_test PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+get_target_property(_vtk_modules formwork_gui_core FORMWORK_VTK_MODULES)
+vtk_module_autoinit(TARGETS gui_widgets_test MODULES ${_vtk_modules})
+add_test(NAME gui.widgets
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 $<TARGET_FILE:gui_widgets_test> --gtest_color=no)
+set_tests_properties(gui.widgets PROPERTIES
+  TIMEOUT 120
+  RESOURCE_LOCK xvfb
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+
 if(NOT FORMWORK_HAVE_MESHES)
   return()
 endif()
 
+# The smoke test of the application itself: a real mesh, the command line CI would use.
 set(_screenshot ${CMAKE_CURRENT_BINARY_DIR}/bunny00.png)
 set(_screenshot_size 800x600)
 # Removing the previous PNG first keeps the checker from passing on a stale file.
