@@ -10,12 +10,24 @@
 
 #include "formwork/mesh.h"
 #include "formwork/parameter.h"
+#include "formwork/surface_path.h"
 
 namespace ceres {
 class Problem;
 }
 
 namespace formwork {
+
+/// What a constraint applies to and what it asks for. Preservation energies ignore it.
+struct EnergySelection {
+  const SurfacePath* path = nullptr;        ///< length, normal and path curvature constraints
+  const std::vector<int>* faces = nullptr;  ///< area constraints, triangle metric targets
+  const std::vector<int>* vertices = nullptr;
+  /// The constrained quantity's absolute target (a length, an area, a curvature, in the
+  /// reference mesh's units); for per-element targets use `targets_per_element`.
+  double target = 0;
+  const Eigen::VectorXd* targets_per_element = nullptr;
+};
 
 /// What an energy block sees when it adds residuals.
 struct EnergyContext {
@@ -27,6 +39,11 @@ struct EnergyContext {
   /// Optional `#V x 3` row-major target positions (soft position constraints); null means the
   /// reference positions.
   const double* targets = nullptr;
+  /// Optional `#V` per-vertex weights (adaptive weights); null means 1 everywhere. Blocks with
+  /// per-face terms use the mean of the face's three vertex weights.
+  const Eigen::VectorXd* vertex_weights = nullptr;
+  /// What a constraint block acts on.
+  EnergySelection selection;
 };
 
 /// A configured energy term. Instances come from EnergyBlockDescriptor::create.
