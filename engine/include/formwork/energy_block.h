@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,15 @@ class EnergyBlock {
   /// the term's energy is sum |r|^2. Returns the number of residual blocks added. Throws
   /// formwork::Error if the context does not fit the block (e.g. a missing reference).
   virtual int AddResiduals(const EnergyContext& context, ceres::Problem* problem) const = 0;
+
+  /// The current value of the quantity a constraint block prescribes (a path length, a patch
+  /// area, a normal curvature, ...) at `context.positions`, in the units of
+  /// `EnergySelection::target`; std::nullopt for preservation energies. The deformation
+  /// pipeline uses it to turn a `factor` into a target and to report what was achieved.
+  virtual std::optional<double> Measure(const EnergyContext& context) const {
+    (void)context;
+    return std::nullopt;
+  }
 };
 
 /// An energy block type: identity, documentation and declared parameters, and a factory.
