@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: MIT
+# Tests of the metric energy blocks energy.areal (3.8, 3.10) and energy.conformal (3.9, 3.11,
+# 3.21), each plugin loaded from the build tree's plugin folder.
+add_library(formwork_energy_test_support STATIC energy_test_support.cc)
+target_link_libraries(formwork_energy_test_support PUBLIC formwork_engine GTest::gtest)
+target_compile_definitions(formwork_energy_test_support PRIVATE
+  FORMWORK_PLUGIN_BUILD_DIR="${FORMWORK_PLUGIN_BUILD_DIR}")
+
+formwork_add_gtest(energy_areal_test SOURCES energy_areal_test.cc
+                   LIBRARIES formwork_energy_test_support)
+add_dependencies(energy_areal_test energy_areal)
