@@ -9,3 +9,11 @@ target_compile_definitions(formwork_energy_test_support PRIVATE
 formwork_add_gtest(energy_areal_test SOURCES energy_areal_test.cc
                    LIBRARIES formwork_energy_test_support)
 add_dependencies(energy_areal_test energy_areal)
+
+# The conformal test also compiles the plugin's reference-triangle precomputation, to check the
+# incircle construction of Fig. 3.10 directly (the plugin module exports only its entry point).
+formwork_add_gtest(energy_conformal_test SOURCES energy_conformal_test.cc
+                   ${PROJECT_SOURCE_DIR}/plugins/energy_conformal/reference_triangle.cc
+                   LIBRARIES formwork_energy_test_support)
+target_include_directories(energy_conformal_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/energy_conformal)
+add_dependencies(energy_conformal_test energy_conformal)
