@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: MIT
+# The Cohen-Steiner-Morvan curvature tensor (eq. 3.13) on analytic fixtures, and the plugin
+# energy.curvature (eq. 3.12) with its A.1.2 derivatives checked against finite differences.
+formwork_add_gtest(curvature_tensor_test SOURCES curvature_tensor_test.cc)
