@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+// The thesis's Gauss-Newton minimizer (section 2.2.1 with the implementation choices of 2.2.3):
+// normal equations (J^T J) d = -J^T f by sparse Cholesky (item 4), the halving line search of
+// item 5, and the stopping criteria 2.45 (gradient, before solving), 2.46 (step, during the line
+// search) and 2.47 (function, after it) of item 8.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "cholmod_normal_equations.h"
+#include "solver_internal.h"
+
+namespace formwork {
+namespace internal {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+bool AllFinite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// Residuals, gradient and Jacobian at the blocks' current values. False if a cost function
+// refuses the point or anything comes back non-finite: such a point is never accepted.
+bool EvaluateWithJacobian(ceres::Problem& problem, const ceres::Problem::EvaluateOptions& options,
+                          double* energy, std::vector<double>* gradient,
+                          ceres::CRSMatrix* jacobian) {
+  double cost = 0.0;
+  if (!problem.Evaluate(options, &cost, nullptr, gradient, jacobian)) return false;
+  *energy = 2.0 * cost;
+  return std::isfinite(*energy) && AllFinite(*gradient) && AllFinite(jacobian->values);
+}
+
+}  // namespace
+
+SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& options,
+                               const std::vector<NamedResidualGroup>& groups) {
+  const auto solve_start = Clock::now();
+  SolverSummary summary;
+  summary.minimizer = "gauss_newton";
+
+  const FreeParameters free(problem);
+  ceres::Problem::EvaluateOptions evaluate;
+  // Listing the free blocks makes Ceres drop the constant ones from J and the gradient, so the
+  // normal equations are exactly over the optimization variables x.
+  evaluate.parameter_blocks = free.blocks();
+  evaluate.num_threads = options.num_threads;
+
+  std::vector<double> x;  // the last accepted iterate (ambient coordinates)
+  free.Save(&x);
+  double energy = kInfinity;
+  std::vector<double> gradient;
+  ceres::CRSMatrix jacobian;
+  CholmodNormalEquations normal_equations;
+
+  auto finish = [&](bool converged, std::string termination) {
+    free.Load(x);  // the line search leaves trial values in the blocks
+    summary.converged = converged;
+    summary.termination = std::move(termination);
+    summary.final_cost = energy;
+    summary.symbolic_factorizations = normal_equations.symbolic_factorizations();
+    summary.numeric_factorizations = normal_equations.numeric_factorizations();
+    summary.seconds = SecondsSince(solve_start);
+    return summary;
+  };
+  // Reports an iteration, runs the user's callback; false means cancelled.
+  auto report = [&](IterationReport&& iteration) {
+    const auto start = Clock::now();
+    iteration.block_energies = GroupEnergies(problem, groups, options.num_threads);
+    iteration.evaluate_seconds += SecondsSince(start);
+    summary.iterations_report.push_back(std::move(iteration));
+    return !options.callback || options.callback(summary.iterations_report.back());
+  };
+
+  try {
+    IterationReport initial;
+    {
+      const auto start = Clock::now();
+      const bool ok = EvaluateWithJacobian(problem, evaluate, &energy, &gradient, &jacobian);
+      initial.evaluate_seconds = SecondsSince(start);
+      if (!ok) {
+        energy = kInfinity;
+        summary.initial_cost = kInfinity;
+        return finish(false,
+                      "failed: the residuals or Jacobian cannot be evaluated (or are not "
+                      "finite) at the initial point");
+      }
+    }
+    summary.initial_cost = energy;
+    initial.iteration = 0;
+    initial.cost = energy;
+    initial.max_gradient = MaxAbs(gradient);
+    if (!report(std::move(initial))) return finish(false, "cancelled");
+
+    std::vector<double> rhs(static_cast<size_t>(free.tangent_size()));
+    std::vector<double> step(rhs.size());
+    for (int k = 1;; ++k) {
+      // 2.45, before solving: the objective is too shallow to go on.
+      const double max_gradient = MaxAbs(gradient);
+      if (max_gradient <= options.gradient_tolerance * (1.0 + energy)) {
+        return finish(true, "gradient");
+      }
+      if (k > options.max_iterations) return finish(false, "max_iterations");
+
+      IterationReport iteration;
+      iteration.iteration = k;
+
+      // Assemble: the right-hand side -J^T f; J itself goes to CHOLMOD as is.
+      auto start = Clock::now();
+      for (size_t i = 0; i < rhs.size(); ++i) rhs[i] = -gradient[i];
+      iteration.assemble_seconds = SecondsSince(start);
+
+      const CholmodNormalEquations::Result solved =
+          normal_equations.Solve(jacobian, rhs.data(), step.data());
+      iteration.factor_seconds = solved.seconds;
+      iteration.regularization = solved.regularization;
+      if (!solved.ok) return finish(false, "failed: " + solved.error);
+
+      // Line search, 2.2.3 item 5. Only F is evaluated here, no Jacobian.
+      start = Clock::now();
+      const double x_norm = EuclideanNorm(x);
+      const double d_norm = EuclideanNorm(step);
+      const double negligible = options.step_tolerance * (x_norm + options.step_tolerance);
+      auto trial_energy = [&](double alpha) {
+        ++iteration.line_search_evaluations;
+        if (!free.LoadStep(x, alpha, step)) return kInfinity;
+        return EvaluateEnergy(problem, evaluate);
+      };
+      double alpha = 1.0;  // a)
+      double trial = trial_energy(alpha);
+      // b) only accept an alpha that does not make F worse; +inf (rejected point) never passes.
+      while (trial > energy) {
+        alpha *= 0.5;
+        // 2.46: the step is too small to change x but still no better point: converged.
+        if (alpha * d_norm <= negligible) {
+          iteration.evaluate_seconds = SecondsSince(start);
+          return finish(true, "step");
+        }
+        trial = trial_energy(alpha);
+      }
+      // c) F along the line is often locally quadratic: keep halving while that still lowers F.
+      // The extra stop when alpha/2 would not change x keeps c) finite on a flat line.
+      for (;;) {
+        const double half = 0.5 * alpha;
+        if (half * d_norm <= negligible) break;
+        const double half_trial = trial_energy(half);
+        if (!(trial > half_trial)) break;
+        alpha = half;
+        trial = half_trial;
+      }
+
+      // Accept x + alpha d, and evaluate J there for the next iteration (and this report).
+      if (!free.LoadStep(x, alpha, step)) return finish(false, "failed: the step is not finite");
+      const double previous_energy = energy;
+      std::vector<double> previous_x = x;
+      free.Save(&x);
+      if (!EvaluateWithJacobian(problem, evaluate, &energy, &gradient, &jacobian)) {
+        // The line search accepted the point on its residuals alone; without a Jacobian it is
+        // no use, so fall back to the previous (valid) iterate.
+        x = std::move(previous_x);
+        energy = previous_energy;
+        return finish(false, "failed: the Jacobian cannot be evaluated at an accepted point");
+      }
+      iteration.evaluate_seconds = SecondsSince(start);
+      iteration.cost = energy;
+      iteration.max_gradient = MaxAbs(gradient);
+      iteration.step_size = alpha;
+      iteration.step_norm = alpha * d_norm;
+      summary.iterations = k;
+      if (!report(std::move(iteration))) return finish(false, "cancelled");
+
+      // 2.47, after the line search: no significant improvement.
+      if (std::abs(energy - previous_energy) <= options.function_tolerance * previous_energy) {
+        return finish(true, "function");
+      }
+    }
+  } catch (...) {
+    // A cost function or callback threw: leave the user's memory at the last accepted iterate.
+    free.Load(x);
+    throw;
+  }
+}
+
+}  // namespace internal
+}  // namespace formwork

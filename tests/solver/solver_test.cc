@@ -1,0 +1,330 @@
+// SPDX-License-Identifier: MIT
+// formwork::Solve on problems with known minima: linear least squares (Gauss-Newton is exact
+// in one step, thesis 2.2.1), Rosenbrock and an exponential fit (both minimizers), constant and
+// manifold parameter blocks, per-group energies, and the reuse of CHOLMOD's symbolic analysis.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "formwork/error.h"
+#include "formwork/solver.h"
+#include "test_problems.h"
+
+namespace {
+
+using formwork::NamedResidualGroup;
+using formwork::SolverOptions;
+using formwork::SolverSummary;
+using Minimizer = formwork::SolverOptions::Minimizer;
+using namespace formwork_test;
+
+void ExpectFiniteReports(const SolverSummary& summary) {
+  EXPECT_TRUE(std::isfinite(summary.initial_cost));
+  EXPECT_TRUE(std::isfinite(summary.final_cost));
+  EXPECT_LE(summary.final_cost, summary.initial_cost * (1 + 1e-14));
+  for (const auto& r : summary.iterations_report) {
+    EXPECT_TRUE(std::isfinite(r.cost)) << "iteration " << r.iteration;
+    EXPECT_TRUE(std::isfinite(r.max_gradient)) << "iteration " << r.iteration;
+    EXPECT_TRUE(std::isfinite(r.step_size)) << "iteration " << r.iteration;
+    EXPECT_TRUE(std::isfinite(r.step_norm)) << "iteration " << r.iteration;
+    for (const auto& e : r.block_energies) EXPECT_TRUE(std::isfinite(e.second)) << e.first;
+  }
+}
+
+void Print(const char* what, const SolverSummary& s) {
+  std::printf("%s: %s termination=%s iterations=%d F0=%.6g F=%.6g symbolic=%d numeric=%d %.4fs\n",
+              what, s.minimizer.c_str(), s.termination.c_str(), s.iterations, s.initial_cost,
+              s.final_cost, s.symbolic_factorizations, s.numeric_factorizations, s.seconds);
+}
+
+// A chain of 3D points with random offsets c between neighbours and random soft anchors: a
+// linear least-squares problem. The reference solution comes from dense normal equations
+// built here from the same data, independently of Ceres and CHOLMOD.
+TEST(GaussNewton, LinearLeastSquaresIsSolvedExactlyInOneIteration) {
+  constexpr int kPoints = 12;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<double> x(3 * kPoints, 0.0), offsets(3 * (kPoints - 1)), targets(3 * kPoints);
+  for (double& v : offsets) v = uniform(rng);
+  for (double& v : targets) v = 5 * uniform(rng);
+  const double weights[] = {2.0, 0.5};  // anchors on the first and last point only
+
+  ceres::Problem problem;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * (kPoints - 1) + 6, 3 * kPoints);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(a.rows());
+  for (int i = 0; i + 1 < kPoints; ++i) {
+    problem.AddResidualBlock(new Difference(&offsets[3 * i]), nullptr, &x[3 * i], &x[3 * i + 3]);
+    for (int k = 0; k < 3; ++k) {
+      a(3 * i + k, 3 * i + k) = 1.0;
+      a(3 * i + k, 3 * i + 3 + k) = -1.0;
+      b(3 * i + k) = offsets[3 * i + k];
+    }
+  }
+  const int anchored[] = {0, kPoints - 1};
+  for (int n = 0; n < 2; ++n) {
+    const int v = anchored[n];
+    problem.AddResidualBlock(new Anchor(&targets[3 * v], weights[n]), nullptr, &x[3 * v]);
+    for (int k = 0; k < 3; ++k) {
+      a(3 * (kPoints - 1) + 3 * n + k, 3 * v + k) = weights[n];
+      b(3 * (kPoints - 1) + 3 * n + k) = weights[n] * targets[3 * v + k];
+    }
+  }
+  const Eigen::VectorXd expected = (a.transpose() * a).ldlt().solve(a.transpose() * b);
+
+  SolverOptions options;
+  const SolverSummary summary = formwork::Solve(problem, options);
+  Print("linear", summary);
+  EXPECT_TRUE(summary.converged);
+  EXPECT_EQ(summary.termination, "gradient");
+  EXPECT_EQ(summary.iterations, 1);
+  ASSERT_EQ(summary.iterations_report.size(), 2u);
+  EXPECT_EQ(summary.iterations_report[1].step_size, 1.0);
+  EXPECT_EQ(summary.iterations_report[1].regularization, 0.0);
+  for (int i = 0; i < 3 * kPoints; ++i) EXPECT_NEAR(x[i], expected(i), 1e-10) << i;
+  EXPECT_NEAR(summary.final_cost, (a * expected - b).squaredNorm(), 1e-10);
+  EXPECT_NEAR(summary.final_cost, Energy(problem), 1e-12);
+  ExpectFiniteReports(summary);
+}
+
+class BothMinimizers : public ::testing::TestWithParam<Minimizer> {};
+
+TEST_P(BothMinimizers, RosenbrockConvergesToItsMinimum) {
+  double x[2] = {-1.2, 1.0};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new Rosenbrock, nullptr, x);
+  SolverOptions options;
+  options.minimizer = GetParam();
+  options.max_iterations = 200;
+  const SolverSummary summary = formwork::Solve(problem, options);
+  Print("rosenbrock", summary);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  EXPECT_NEAR(x[0], 1.0, 1e-6);
+  EXPECT_NEAR(x[1], 1.0, 1e-6);
+  EXPECT_LT(summary.final_cost, 1e-12);
+  EXPECT_NEAR(summary.initial_cost, 24.2, 1e-9);  // F = (10 (1 - 1.44))^2 + 2.2^2, no 1/2
+  ExpectFiniteReports(summary);
+}
+
+TEST_P(BothMinimizers, ExponentialFitRecoversExactParameters) {
+  // Noise-free data from y = exp(0.3 t + 0.1): the minimum is F = 0 at (0.3, 0.1).
+  double mc[2] = {0.0, 0.0};
+  ceres::Problem problem;
+  for (int i = 0; i < 40; ++i) {
+    const double t = 0.1 * i;
+    problem.AddResidualBlock(new ExponentialResidual(t, std::exp(0.3 * t + 0.1)), nullptr, mc);
+  }
+  SolverOptions options;
+  options.minimizer = GetParam();
+  const SolverSummary summary = formwork::Solve(problem, options);
+  Print("exponential", summary);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  EXPECT_NEAR(mc[0], 0.3, 1e-7);
+  EXPECT_NEAR(mc[1], 0.1, 1e-7);
+  EXPECT_LT(summary.final_cost, 1e-12);
+  ExpectFiniteReports(summary);
+}
+
+TEST(Minimizers, AgreeOnANoisyExponentialFit) {
+  // Non-zero residual at the minimum: GN converges linearly here; both must find the same point.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<std::pair<double, double>> data;
+  for (int i = 0; i < 60; ++i) {
+    const double t = 0.05 * i;
+    data.emplace_back(t, std::exp(0.3 * t + 0.1) + noise(rng));
+  }
+  double result[2][2];
+  const Minimizer minimizers[] = {Minimizer::kGaussNewton, Minimizer::kLevenbergMarquardt};
+  for (int m = 0; m < 2; ++m) {
+    double* mc = result[m];
+    mc[0] = 1.0;
+    mc[1] = -1.0;
+    ceres::Problem problem;
+    for (const auto& [t, y] : data) {
+      problem.AddResidualBlock(new ExponentialResidual(t, y), nullptr, mc);
+    }
+    SolverOptions options;
+    options.minimizer = minimizers[m];
+    options.max_iterations = 200;
+    const SolverSummary summary = formwork::Solve(problem, options);
+    Print("noisy exponential", summary);
+    EXPECT_TRUE(summary.converged) << summary.termination;
+    EXPECT_GT(summary.final_cost, 1e-3);  // the noise cannot be fitted away
+    ExpectFiniteReports(summary);
+  }
+  EXPECT_NEAR(result[0][0], result[1][0], 1e-6);
+  EXPECT_NEAR(result[0][1], result[1][1], 1e-6);
+  EXPECT_NEAR(result[0][0], 0.3, 0.05);
+}
+
+TEST_P(BothMinimizers, ConstantBlocksDoNotMoveAndTheRestInterpolates) {
+  // Zero-rest-length chain between two constant end points: the minimum puts the interior
+  // points evenly on the segment.
+  constexpr int kPoints = 9;
+  std::vector<double> x(3 * kPoints, 0.0);
+  const double end[3] = {8.0, -4.0, 2.0};
+  for (int k = 0; k < 3; ++k) x[3 * (kPoints - 1) + k] = end[k];
+  for (int i = 1; i + 1 < kPoints; ++i) x[3 * i + 1] = 3.0 * (i % 2 == 0 ? 1 : -1);
+  const double zero[3] = {0.0, 0.0, 0.0};
+  ceres::Problem problem;
+  for (int i = 0; i + 1 < kPoints; ++i) {
+    problem.AddResidualBlock(new Difference(zero), nullptr, &x[3 * i], &x[3 * i + 3]);
+  }
+  problem.SetParameterBlockConstant(&x[0]);
+  problem.SetParameterBlockConstant(&x[3 * (kPoints - 1)]);
+  SolverOptions options;
+  options.minimizer = GetParam();
+  const SolverSummary summary = formwork::Solve(problem, options);
+  Print("constant blocks", summary);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  EXPECT_EQ(x[0], 0.0);
+  EXPECT_EQ(x[1], 0.0);
+  EXPECT_EQ(x[2], 0.0);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(x[3 * (kPoints - 1) + k], end[k]);
+  // Gauss-Newton's first step is exact (linear problem); Levenberg-Marquardt's damped steps
+  // stop on 2.47 once F no longer changes, i.e. with x accurate to about sqrt(eps_F).
+  const double tolerance = GetParam() == Minimizer::kGaussNewton ? 1e-10 : 1e-5;
+  for (int i = 1; i + 1 < kPoints; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(x[3 * i + k], end[k] * i / (kPoints - 1), tolerance) << i << "," << k;
+    }
+  }
+  ExpectFiniteReports(summary);
+}
+
+TEST_P(BothMinimizers, ManifoldKeepsItsConstantCoordinate) {
+  // Coordinate 1 of the block is held by a SubsetManifold: the tangent space is 2D, the
+  // solver must step in it and never change coordinate 1.
+  double x[3] = {1.0, 7.0, -2.0};
+  const double target[3] = {4.0, 0.0, 5.0};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new Anchor(target, 1.0), nullptr, x);
+  problem.SetManifold(x, new ceres::SubsetManifold(3, {1}));
+  SolverOptions options;
+  options.minimizer = GetParam();
+  const SolverSummary summary = formwork::Solve(problem, options);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  // Non-zero residual at the minimum: LM's x is accurate to about sqrt(eps_F) (see above).
+  const double tolerance = GetParam() == Minimizer::kGaussNewton ? 1e-10 : 1e-5;
+  EXPECT_NEAR(x[0], 4.0, tolerance);
+  EXPECT_EQ(x[1], 7.0);
+  EXPECT_NEAR(x[2], 5.0, tolerance);
+  EXPECT_NEAR(summary.final_cost, 49.0, 1e-8);
+}
+
+TEST_P(BothMinimizers, GroupEnergiesSumToTheTotalCost) {
+  SpringLattice lattice(4, 4, 3, 0.7, 0.3, 0.2);
+  const std::vector<NamedResidualGroup> groups = {{"springs", lattice.springs},
+                                                  {"anchors", lattice.anchors}};
+  SolverOptions options;
+  options.minimizer = GetParam();
+  const SolverSummary summary = formwork::Solve(lattice.problem, options, groups);
+  Print("groups", summary);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  int reports_with_energies = 0;
+  for (const auto& r : summary.iterations_report) {
+    if (r.block_energies.empty()) continue;
+    ++reports_with_energies;
+    ASSERT_EQ(r.block_energies.size(), 2u);
+    EXPECT_EQ(r.block_energies[0].first, "springs");
+    EXPECT_EQ(r.block_energies[1].first, "anchors");
+    EXPECT_GT(r.block_energies[0].second, 0.0);
+    EXPECT_GT(r.block_energies[1].second, 0.0);
+    EXPECT_NEAR(r.block_energies[0].second + r.block_energies[1].second, r.cost,
+                1e-12 * (1 + r.cost))
+        << "iteration " << r.iteration;
+  }
+  // Gauss-Newton measures them on every iteration, Levenberg-Marquardt at the returned point.
+  if (GetParam() == Minimizer::kGaussNewton) {
+    EXPECT_EQ(reports_with_energies, static_cast<int>(summary.iterations_report.size()));
+  } else {
+    EXPECT_EQ(reports_with_energies, 1);
+    EXPECT_FALSE(summary.iterations_report.back().block_energies.empty());
+  }
+  const auto& last = summary.iterations_report.back();
+  ASSERT_EQ(last.block_energies.size(), 2u);
+  EXPECT_NEAR(last.block_energies[0].second + last.block_energies[1].second,
+              Energy(lattice.problem), 1e-12 * (1 + summary.final_cost));
+  ExpectFiniteReports(summary);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solver, BothMinimizers,
+                         ::testing::Values(Minimizer::kGaussNewton,
+                                           Minimizer::kLevenbergMarquardt),
+                         [](const ::testing::TestParamInfo<Minimizer>& info) {
+                           return info.param == Minimizer::kGaussNewton
+                                      ? std::string("GaussNewton")
+                                      : std::string("LevenbergMarquardt");
+                         });
+
+TEST(GaussNewton, SymbolicAnalysisIsDoneOncePerSolve) {
+  SpringLattice lattice(6, 5, 4, 0.8, 0.5, 0.35);
+  SolverOptions options;
+  options.max_iterations = 200;
+  const SolverSummary summary = formwork::Solve(lattice.problem, options);
+  Print("symbolic reuse", summary);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  EXPECT_GE(summary.iterations, 4);
+  EXPECT_EQ(summary.symbolic_factorizations, 1);
+  // One numeric factorization per step (no regularization was needed on this problem).
+  EXPECT_EQ(summary.numeric_factorizations, summary.iterations);
+  for (const auto& r : summary.iterations_report) EXPECT_EQ(r.regularization, 0.0);
+  // The report's cost is the energy left in the user's memory.
+  EXPECT_NEAR(summary.final_cost, Energy(lattice.problem), 1e-12 * summary.final_cost);
+  // Costs never increase, and each report matches its step.
+  for (size_t i = 1; i < summary.iterations_report.size(); ++i) {
+    const auto& r = summary.iterations_report[i];
+    EXPECT_LE(r.cost, summary.iterations_report[i - 1].cost);
+    EXPECT_GT(r.step_size, 0.0);
+    EXPECT_LE(r.step_size, 1.0);
+    EXPECT_GT(r.step_norm, 0.0);
+    EXPECT_GE(r.line_search_evaluations, 1);
+    EXPECT_GT(r.factor_seconds, 0.0);
+  }
+  ExpectFiniteReports(summary);
+}
+
+TEST(GaussNewton, StopsAtMaxIterations) {
+  double x[2] = {-1.2, 1.0};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new Rosenbrock, nullptr, x);
+  SolverOptions options;
+  options.max_iterations = 1;
+  const SolverSummary summary = formwork::Solve(problem, options);
+  EXPECT_FALSE(summary.converged);
+  EXPECT_EQ(summary.termination, "max_iterations");
+  EXPECT_EQ(summary.iterations, 1);
+  EXPECT_EQ(summary.iterations_report.size(), 2u);
+  EXPECT_LT(summary.final_cost, summary.initial_cost);
+}
+
+TEST(Solver, RejectsInvalidOptionsAndForeignResidualBlocks) {
+  double x[2] = {0.0, 0.0};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new Rosenbrock, nullptr, x);
+  SolverOptions options;
+  options.max_iterations = -1;
+  EXPECT_THROW(formwork::Solve(problem, options), formwork::Error);
+  options = SolverOptions();
+  options.num_threads = 0;
+  EXPECT_THROW(formwork::Solve(problem, options), formwork::Error);
+  options = SolverOptions();
+  options.function_tolerance = std::nan("");
+  EXPECT_THROW(formwork::Solve(problem, options), formwork::Error);
+
+  double y[2] = {0.0, 0.0};
+  ceres::Problem other;
+  const ceres::ResidualBlockId foreign = other.AddResidualBlock(new Rosenbrock, nullptr, y);
+  try {
+    formwork::Solve(problem, SolverOptions(), {{"stray", {foreign}}});
+    ADD_FAILURE() << "a residual block of another problem was accepted";
+  } catch (const formwork::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("stray"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(x[0], 0.0);  // nothing was solved
+}
+
+}  // namespace
