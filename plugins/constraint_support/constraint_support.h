@@ -1,0 +1,183 @@
+// SPDX-License-Identifier: MIT
+// Shared, header-only support for the constraint energy plugins (energy.length, energy.area,
+// energy.normal_curvature, energy.path_curvature, energy.triangle_metric): context checks,
+// local numbering of the vertices one residual depends on, and surface-point stencils.
+// This folder has no CMakeLists.txt, so it is not a plugin; each plugin compiles these inline
+// functions into its own module (plugins share no code at run time).
+#pragma once
+
+#include <ceres/dynamic_cost_function.h>
+#include <ceres/problem.h>
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "formwork/energy_block.h"
+#include "formwork/error.h"
+#include "formwork/mesh.h"
+#include "formwork/surface_path.h"
+
+namespace formwork {
+namespace constraint {
+
+/// Throws formwork::Error (owner `id`) unless the context has a reference mesh, deformed
+/// positions, a problem, and (if given) one vertex weight per vertex.
+inline void CheckContext(const char* id, const EnergyContext& context, const ceres::Problem* problem) {
+  if (!context.reference) throw Error(id, "no reference mesh in the energy context");
+  if (!context.positions) throw Error(id, "no deformed positions in the energy context");
+  if (!problem) throw Error(id, "no ceres::Problem to add residuals to");
+  if (context.vertex_weights &&
+      context.vertex_weights->size() != context.reference->num_vertices()) {
+    throw Error(id, "vertex_weights has " + std::to_string(context.vertex_weights->size()) +
+                        " entries for " + std::to_string(context.reference->num_vertices()) +
+                        " vertices");
+  }
+}
+
+/// The skew matrix [v]x with [v]x w = v x w.
+inline Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+/// Derivative of u / |u| with respect to u: (I - u^ u^T) / |u|.
+inline Eigen::Matrix3d NormalizeJacobian(const Eigen::Vector3d& u) {
+  const double length = u.norm();
+  const Eigen::Vector3d unit = u / length;
+  return (Eigen::Matrix3d::Identity() - unit * unit.transpose()) / length;
+}
+
+/// The vertices one residual depends on, numbered locally in first-use order. Ceres forbids
+/// a parameter block twice in one residual block, so every vertex appears once here and the
+/// Jacobian columns of repeated uses are accumulated into its local column block.
+class LocalVertices {
+ public:
+  int Add(int vertex) {
+    auto [it, inserted] = local_.emplace(vertex, static_cast<int>(vertices_.size()));
+    if (inserted) vertices_.push_back(vertex);
+    return it->second;
+  }
+  int size() const { return static_cast<int>(vertices_.size()); }
+  const std::vector<int>& vertices() const { return vertices_; }
+  /// Parameter blocks `positions + 3 v` in local order (the EnergyContext layout).
+  std::vector<double*> Blocks(double* positions) const {
+    std::vector<double*> blocks;
+    blocks.reserve(vertices_.size());
+    for (int v : vertices_) blocks.push_back(positions + 3 * v);
+    return blocks;
+  }
+
+ private:
+  std::unordered_map<int, int> local_;
+  std::vector<int> vertices_;
+};
+
+/// A surface point as a weighted sum of up to three vertices: only the non-zero barycentric
+/// weights are kept, so a point on an edge or at a vertex depends only on those vertices.
+struct PointStencil {
+  int count = 0;
+  std::array<int, 3> vertex{};  ///< global vertex indices
+  std::array<int, 3> local{};   ///< indices into the residual's LocalVertices
+  std::array<double, 3> weight{};
+
+  Eigen::Vector3d Position(double const* const* parameters) const {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int k = 0; k < count; ++k) p += weight[k] * Eigen::Vector3d(parameters[local[k]]);
+    return p;
+  }
+  Eigen::Vector3d Position(const Positions& positions) const {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int k = 0; k < count; ++k) p += weight[k] * positions.row(vertex[k]).transpose();
+    return p;
+  }
+};
+
+/// Validates path point `index` (face in range, finite non-negative weights summing to 1
+/// within 1e-9) and returns its stencil, adding its vertices to `local`. Throws formwork::Error
+/// naming the point otherwise.
+inline PointStencil MakeStencil(const char* id, const FaceIndices& faces, const MeshPoint& point,
+                                int index, LocalVertices* local) {
+  const std::string where = "path point " + std::to_string(index);
+  if (point.face < 0 || point.face >= faces.rows()) {
+    throw Error(id, where + " has face " + std::to_string(point.face) + " outside [0, " +
+                        std::to_string(faces.rows()) + ")");
+  }
+  const Eigen::Vector3d& b = point.barycentric;
+  if (!b.allFinite() || b.minCoeff() < 0 || std::abs(b.sum() - 1) > 1e-9) {
+    throw Error(id, where + " has barycentric coordinates (" + std::to_string(b[0]) + ", " +
+                        std::to_string(b[1]) + ", " + std::to_string(b[2]) +
+                        "): they must be non-negative and sum to 1");
+  }
+  PointStencil stencil;
+  for (int k = 0; k < 3; ++k) {
+    if (b[k] == 0) continue;
+    stencil.vertex[stencil.count] = faces(point.face, k);
+    stencil.weight[stencil.count] = b[k];
+    stencil.local[stencil.count] = local ? local->Add(faces(point.face, k)) : -1;
+    ++stencil.count;
+  }
+  return stencil;
+}
+
+/// True if two stencils are the same surface point in every deformation (same vertices with
+/// the same weights, in any order or face): e.g. a vertex repeated where two shortest paths
+/// join, or an edge point written in either of the edge's faces.
+inline bool SameSurfacePoint(const PointStencil& a, const PointStencil& b) {
+  if (a.count != b.count) return false;
+  for (int i = 0; i < a.count; ++i) {
+    bool found = false;
+    for (int j = 0; j < b.count; ++j) {
+      if (a.vertex[i] == b.vertex[j] && std::abs(a.weight[i] - b.weight[j]) <= 1e-12) found = true;
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
+/// Mean of the per-vertex weights over the given vertices, weighted by `share` (e.g. the
+/// barycentric weights of a segment's end points); 1 without per-vertex weights.
+inline double MeanVertexWeight(const EnergyContext& context, const std::vector<int>& vertices,
+                               const std::vector<double>& share) {
+  if (!context.vertex_weights) return 1.0;
+  double sum = 0, total = 0;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    sum += share[i] * (*context.vertex_weights)[vertices[i]];
+    total += share[i];
+  }
+  return total > 0 ? sum / total : 1.0;
+}
+
+/// A ceres::DynamicCostFunction whose parameter blocks are `num_vertices` vertices (3 doubles
+/// each) and which has `num_residuals` residuals. Subclasses implement Evaluate; jacobians[j]
+/// is row-major `num_residuals x 3` for local vertex j, and a null jacobians[j] is skipped.
+class VertexCostFunction : public ceres::DynamicCostFunction {
+ public:
+  VertexCostFunction(int num_vertices, int num_residuals) {
+    for (int j = 0; j < num_vertices; ++j) AddParameterBlock(3);
+    SetNumResiduals(num_residuals);
+  }
+
+ protected:
+  /// Writes the dense `num_residuals x 3 num_vertices` Jacobian `jacobian` into the requested
+  /// per-block arrays.
+  void Scatter(const Eigen::MatrixXd& jacobian, double** jacobians) const {
+    if (!jacobians) return;
+    const int rows = num_residuals();
+    for (size_t j = 0; j < parameter_block_sizes().size(); ++j) {
+      if (!jacobians[j]) continue;
+      for (int r = 0; r < rows; ++r) {
+        for (int c = 0; c < 3; ++c) jacobians[j][3 * r + c] = jacobian(r, 3 * j + c);
+      }
+    }
+  }
+};
+
+}  // namespace constraint
+}  // namespace formwork

@@ -1,0 +1,232 @@
+// SPDX-License-Identifier: MIT
+// Helpers shared by the constraint block tests: the plugins loaded from the build tree, energy
+// evaluation through a ceres::Problem, a GradientChecker pass over every residual block, and
+// fixtures (random displacements, surface points at vertices, scaled meshes).
+#pragma once
+
+#include <ceres/gradient_checker.h>
+#include <ceres/problem.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "formwork/energy_block.h"
+#include "formwork/plugin_loader.h"
+
+namespace formwork {
+namespace testing_support {
+
+// Other engineers' modules in the same folder may fail to load; only the block under test
+// must be there.
+inline const EnergyBlockDescriptor& Descriptor(const std::string& id) {
+  static PluginRegistry registry;
+  static const PluginLoadReport report = LoadPlugins(registry, {FORMWORK_PLUGIN_BUILD_DIR});
+  const EnergyBlockDescriptor* descriptor = registry.FindEnergyBlock(id);
+  if (!descriptor) {
+    ADD_FAILURE() << id << " not loaded from " << FORMWORK_PLUGIN_BUILD_DIR << ":\n"
+                  << report.FailureSummary();
+    std::abort();
+  }
+  return *descriptor;
+}
+
+inline std::unique_ptr<EnergyBlock> MakeBlock(const std::string& id, const ParameterValues& given = {}) {
+  const EnergyBlockDescriptor& descriptor = Descriptor(id);
+  return descriptor.create(ResolveParameters(descriptor.id, descriptor.parameters, given));
+}
+
+inline EnergyContext Context(const Mesh& reference, Positions& deformed, const EnergySelection& selection,
+                             const Eigen::VectorXd* vertex_weights = nullptr) {
+  EnergyContext context;
+  context.reference = &reference;
+  context.positions = deformed.data();
+  context.vertex_weights = vertex_weights;
+  context.selection = selection;
+  return context;
+}
+
+struct Evaluation {
+  double energy = 0;  // sum of squared residuals
+  int blocks = 0;
+  bool ok = true;     // Problem::Evaluate succeeded
+  std::vector<double> residuals;
+};
+
+inline Evaluation Evaluate(const EnergyBlock& block, const Mesh& reference, Positions deformed,
+                           const EnergySelection& selection,
+                           const Eigen::VectorXd* vertex_weights = nullptr) {
+  ceres::Problem problem;
+  Evaluation result;
+  result.blocks = block.AddResiduals(Context(reference, deformed, selection, vertex_weights), &problem);
+  EXPECT_EQ(result.blocks, problem.NumResidualBlocks());
+  double cost = 0;  // ceres reports 1/2 sum |r|^2
+  if (problem.NumResidualBlocks() > 0) {
+    result.ok = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &result.residuals,
+                                 nullptr, nullptr);
+  }
+  result.energy = 2 * cost;
+  return result;
+}
+
+// Probes every residual block at the deformed positions with Ceres' GradientChecker and
+// returns the worst relative error of the analytic Jacobian, measured per residual row against
+// the row's largest finite-difference entry: |J - J_fd|_max / |J_fd row|_max. The checker's own
+// entry-wise measure divides by each entry, which for entries of 1e-8 next to entries of 1
+// (a far vertex of a path) reports differencing noise of 1e-14 as a relative error of 1e-6.
+inline double CheckGradients(const EnergyBlock& block, const Mesh& reference, Positions deformed,
+                             const EnergySelection& selection,
+                             const Eigen::VectorXd* vertex_weights = nullptr) {
+  ceres::Problem problem;
+  const int blocks = block.AddResiduals(Context(reference, deformed, selection, vertex_weights), &problem);
+  EXPECT_GT(blocks, 0);
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  // The checker differentiates with Ridders' method. Its default first step (1e-2, absolute for
+  // coordinates below 1, times 2^5 in the first tableau column) spans a good part of the
+  // fixtures' edges (~0.1), and its extrapolation then stops with errors of 1e-4 on sums over
+  // hundreds of triangles (measured: 0.48 at 1e-3, 2e-4 at 1e-4, 1.5e-8 at 1e-5); plain central
+  // differences agree with the analytic Jacobians to 1e-9 there.
+  ceres::NumericDiffOptions options;
+  options.ridders_relative_initial_step_size = 1e-5;
+  double worst = 0, jacobian_norm = 0;
+  for (ceres::ResidualBlockId id : ids) {
+    const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(id);
+    std::vector<double*> parameters;
+    problem.GetParameterBlocksForResidualBlock(id, &parameters);
+    const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+    ceres::GradientChecker checker(cost, no_manifolds, options);
+    ceres::GradientChecker::ProbeResults results;
+    checker.Probe(parameters.data(), 1e-6, &results);
+    EXPECT_TRUE(results.return_value) << results.error_log;
+    if (!results.return_value) continue;
+    for (int row = 0; row < cost->num_residuals(); ++row) {
+      double row_scale = 0, row_error = 0;
+      for (size_t j = 0; j < results.jacobians.size(); ++j) {
+        row_scale = std::max(row_scale, results.numeric_jacobians[j].row(row).cwiseAbs().maxCoeff());
+        row_error = std::max(row_error, (results.jacobians[j].row(row) - results.numeric_jacobians[j].row(row))
+                                            .cwiseAbs()
+                                            .maxCoeff());
+      }
+      if (row_scale > 0) worst = std::max(worst, row_error / row_scale);
+    }
+    for (const auto& jacobian : results.jacobians) jacobian_norm += jacobian.squaredNorm();
+  }
+  EXPECT_GT(jacobian_norm, 0) << "all Jacobians are zero: nothing was compared";
+  return worst;
+}
+
+inline Positions RandomDisplacement(int rows, double amplitude, unsigned seed) {
+  std::mt19937 generator(seed);
+  std::uniform_real_distribution<double> uniform(-amplitude, amplitude);
+  Positions d(rows, 3);
+  for (int i = 0; i < rows; ++i) {
+    for (int k = 0; k < 3; ++k) d(i, k) = uniform(generator);
+  }
+  return d;
+}
+
+// The MeshPoint at a vertex, found from the faces directly (independent of surface_path.cc).
+inline MeshPoint AtVertex(const Mesh& mesh, int vertex) {
+  const FaceIndices faces = mesh.faces();
+  for (int f = 0; f < faces.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      if (faces(f, k) == vertex) {
+        MeshPoint point;
+        point.face = f;
+        point.barycentric = Eigen::Vector3d::Zero();
+        point.barycentric[k] = 1;
+        return point;
+      }
+    }
+  }
+  ADD_FAILURE() << "vertex " << vertex << " is in no face";
+  return MeshPoint{};
+}
+
+inline SurfacePath PathThroughVertices(const Mesh& mesh, const std::vector<int>& vertices, bool closed) {
+  SurfacePath path;
+  path.closed = closed;
+  for (int v : vertices) path.points.push_back(AtVertex(mesh, v));
+  return path;
+}
+
+// A path of random interior points in random faces (general position: every point depends on
+// three vertices), as a stress test for the stencils and the deduplication of vertex blocks.
+inline SurfacePath RandomFacePath(const Mesh& mesh, int num_points, bool closed, unsigned seed) {
+  std::mt19937 generator(seed);
+  std::uniform_int_distribution<int> face(0, mesh.num_faces() - 1);
+  std::uniform_real_distribution<double> uniform(0.1, 1.0);
+  SurfacePath path;
+  path.closed = closed;
+  for (int i = 0; i < num_points; ++i) {
+    MeshPoint point;
+    point.face = face(generator);
+    point.barycentric = Eigen::Vector3d(uniform(generator), uniform(generator), uniform(generator));
+    point.barycentric /= point.barycentric.sum();
+    path.points.push_back(point);
+  }
+  return path;
+}
+
+// The MeshPoint at (x, y) on a mesh in the z = 0 plane: the face whose triangle contains it.
+inline MeshPoint OnPlane(const Mesh& mesh, double x, double y) {
+  const FaceIndices faces = mesh.faces();
+  const Positions p = mesh.positions();
+  for (int f = 0; f < faces.rows(); ++f) {
+    const Eigen::Vector2d a = p.row(faces(f, 0)).head<2>(), b = p.row(faces(f, 1)).head<2>(),
+                          c = p.row(faces(f, 2)).head<2>();
+    Eigen::Matrix2d m;
+    m << b - a, c - a;
+    const Eigen::Vector2d uv = m.inverse() * (Eigen::Vector2d(x, y) - a);
+    const Eigen::Vector3d bary(1 - uv[0] - uv[1], uv[0], uv[1]);
+    if (bary.minCoeff() >= -1e-12) {
+      MeshPoint point;
+      point.face = f;
+      point.barycentric = bary.cwiseMax(0.0);
+      point.barycentric /= point.barycentric.sum();
+      return point;
+    }
+  }
+  ADD_FAILURE() << "(" << x << ", " << y << ") is outside the mesh";
+  return MeshPoint{};
+}
+
+// The vertex nearest to `point`.
+inline int NearestVertex(const Mesh& mesh, const Eigen::Vector3d& point) {
+  const Positions p = mesh.positions();
+  int best = 0;
+  for (int v = 1; v < p.rows(); ++v) {
+    if ((p.row(v).transpose() - point).norm() < (p.row(best).transpose() - point).norm()) best = v;
+  }
+  return best;
+}
+
+inline Mesh Scaled(const Mesh& mesh, double factor) {
+  return Mesh::FromArrays(mesh.positions() * factor, mesh.faces(), "scaled");
+}
+
+inline Eigen::Vector3d PointPosition(const Mesh& mesh, const Positions& positions, const MeshPoint& point) {
+  const FaceIndices faces = mesh.faces();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) p += point.barycentric[k] * positions.row(faces(point.face, k)).transpose();
+  return p;
+}
+
+// Path length computed here, independently of the plugins.
+inline double PathLength(const Mesh& mesh, const Positions& positions, const SurfacePath& path) {
+  double length = 0;
+  for (int s = 0; s < path.num_segments(); ++s) {
+    length += (PointPosition(mesh, positions, path.points[(s + 1) % path.points.size()]) -
+               PointPosition(mesh, positions, path.points[s]))
+                  .norm();
+  }
+  return length;
+}
+
+}  // namespace testing_support
+}  // namespace formwork
