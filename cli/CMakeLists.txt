@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # The `formwork` command-line tool: one file per subcommand.
-add_executable(formwork main.cc info_command.cc plugins_command.cc)
+add_executable(formwork main.cc info_command.cc plugins_command.cc deform_command.cc)
 target_link_libraries(formwork PRIVATE formwork_engine CLI11::CLI11)
 set_target_properties(formwork PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
 install(TARGETS formwork RUNTIME DESTINATION bin)

@@ -21,5 +21,6 @@ using Runner = std::function<int()>;
 
 Runner AddInfoCommand(CLI::App& app);
 Runner AddPluginsCommand(CLI::App& app);
+Runner AddDeformCommand(CLI::App& app);
 
 }  // namespace formwork::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   auto add = [&](Runner runner) { runners[app.get_subcommands({}).back()] = std::move(runner); };
   add(AddInfoCommand(app));
   add(AddPluginsCommand(app));
+  add(AddDeformCommand(app));
 
   try {
     app.parse(argc, argv);

@@ -63,8 +63,19 @@ class PositionEnergy final : public EnergyBlock {
     }
     if (weight_ == 0) return 0;  // a zero weight contributes nothing; skip the blocks entirely
     const Positions rest = reference.positions();
+    // A soft position constraint acts on its selected vertices; the global k_pos on all.
+    std::vector<int> all;
+    const std::vector<int>* vertices = context.selection.vertices;
+    if (vertices == nullptr) {
+      all.resize(reference.num_vertices());
+      for (int i = 0; i < reference.num_vertices(); ++i) all[i] = i;
+      vertices = &all;
+    }
     int added = 0;
-    for (int i = 0; i < reference.num_vertices(); ++i) {
+    for (int i : *vertices) {
+      if (i < 0 || i >= reference.num_vertices()) {
+        throw Error(kId, "selected vertex " + std::to_string(i) + " is out of range");
+      }
       // Isolated vertices (area 0) carry no energy; a zero residual would only cost time.
       if (!(areas[i] > 0)) continue;
       const Eigen::Vector3d target =
@@ -87,7 +98,8 @@ void Register(PluginRegistrar& registrar) {
   descriptor.description =
       "Soft position constraints (thesis eq. 3.19): k / A_M^2 * sum_i A_vi |v'_i - vhat_i|^2, "
       "with A_vi the barycentric vertex area and A_M the total area of the reference mesh. "
-      "Targets vhat are the given targets or the reference positions; scale invariant.";
+      "Targets vhat are the given targets or the reference positions; acts on the selected "
+      "vertices if a selection is given, else on all; scale invariant.";
   ParameterSpec weight;
   weight.name = "weight";
   weight.type = ParameterType::kDouble;

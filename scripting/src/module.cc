@@ -18,4 +18,5 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindTopology(m);
   fp::BindGenerators(m);
   fp::BindPlugins(m);
+  fp::BindDeformation(m);
 }

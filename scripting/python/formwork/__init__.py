@@ -66,6 +66,8 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     panel_type,
     panel_types,
     plugins,
+    # deformation
+    deform,
 )
 
 __all__ = [
@@ -76,6 +78,7 @@ __all__ = [
     "boundary_loops", "connected_components", "genus",
     "cylinder", "icosphere", "plane_grid", "surface_of_revolution", "torus", "uv_sphere",
     "energy_block", "energy_blocks", "load_plugins", "panel_type", "panel_types", "plugins",
+    "deform",
 ]
 
 # Show the public names in reprs, help() and tracebacks (formwork.Mesh, not

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// Constraint-based deformation (thesis 3.3, 3.4): builds the energy of eq. 3.20 from the
+// energy-block plugins for a DeformationSetup, minimizes it, and reports how well each
+// constraint was met.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "formwork/deformation_setup.h"
+#include "formwork/mesh.h"
+#include "formwork/plugin_registry.h"
+#include "formwork/solver.h"
+
+namespace formwork {
+
+/// How one constraint came out.
+struct ConstraintOutcome {
+  std::string type;
+  std::string label;
+  double target = 0;    ///< the absolute target (position: the length of the translation)
+  double initial = 0;   ///< measured on the undeformed mesh (position: 0)
+  double achieved = 0;  ///< measured on the result (position: mean displacement)
+  /// |achieved - target| / |target| (position: the largest distance of a constrained vertex
+  /// from its target over the translation length); absolute error where target is 0.
+  double relative_error = 0;
+};
+
+struct DeformationResult {
+  Positions positions;  ///< `#V x 3`, always finite
+  SolverSummary summary;  ///< of the last solve (with re-initializations: of the last round)
+  int solves = 1;         ///< 1 + re-initializations performed
+  std::vector<ConstraintOutcome> constraints;
+
+  /// The report of `formwork deform --report`: converged, iterations, seconds, minimizer,
+  /// termination, initial_cost, final_cost, constraints [{type, label, target, initial,
+  /// achieved, relative_error}], iterations_report [{iteration, cost, max_gradient,
+  /// step_size, evaluate_seconds, assemble_seconds, factor_seconds, block_energies}].
+  nlohmann::json ToJson() const;
+};
+
+/// Deforms `reference` as `setup` asks. Energy blocks come from `registry` by id
+/// (energy.conformal, energy.areal, energy.curvature, energy.position, energy.length,
+/// energy.area, energy.normal_curvature, energy.path_curvature, energy.triangle_metric); a
+/// missing block throws formwork::Error naming it. `setup.solver.callback` receives progress
+/// and may cancel.
+DeformationResult Deform(const Mesh& reference, const DeformationSetup& setup,
+                         const PluginRegistry& registry);
+
+}  // namespace formwork

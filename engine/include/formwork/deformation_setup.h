@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: MIT
+// What a deformation asks for (thesis 3.3, 3.4): the weights of the preservation energies,
+// the fixed vertices, the constraints with their selections and targets, and solver options.
+// Read from the constraints file of `formwork deform` (schema in docs/constraints.md) or built
+// directly from C++ and Python.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "formwork/mesh.h"
+#include "formwork/solver.h"
+#include "formwork/surface_path.h"
+
+namespace formwork {
+
+/// Global weights k of eq. 3.20. A weight of 0 leaves the energy out.
+struct DeformationWeights {
+  double conformal = 1.0;   ///< k_conf, energy.conformal
+  double areal = 1.0;       ///< k_areal, energy.areal
+  double curvature = 0.0;   ///< k_pc, energy.curvature
+  /// k_pos: soft positions (3.19) of all vertices towards the undeformed mesh, against rigid
+  /// drift when nothing is fixed (the thesis uses 0.001).
+  double position = 0.0;
+  std::string conformal_form = "incircle";  ///< "incircle" (3.21), "cotangent" (3.9), "angle" (3.11)
+  /// Optional `#V` adaptive weights multiplying the preservation energies per vertex (3.5).
+  std::optional<Eigen::VectorXd> vertex_weights;
+};
+
+/// One constraint of the constraints list.
+struct DeformationConstraint {
+  /// "length", "area", "normal_curvature", "path_curvature", "position", "triangle_metric".
+  std::string type;
+  /// Where it came from, for messages and reports: "constraints[2] (area)".
+  std::string label;
+  SurfacePath path;           ///< length, normal_curvature, path_curvature
+  std::vector<int> faces;     ///< area, triangle_metric
+  std::vector<int> vertices;  ///< position
+  /// Exactly one of target and factor for scalar constraints: an absolute target, or a factor
+  /// of the value measured on the undeformed mesh.
+  std::optional<double> target;
+  std::optional<double> factor;
+  /// Position constraints: the selected vertices move by `translate`.
+  Eigen::Vector3d translate = Eigen::Vector3d::Zero();
+  /// Position constraints: false (default) fixes the moved vertices (hard, 3.3.2); true makes
+  /// them the soft energy 3.19.
+  bool soft = false;
+  /// triangle_metric: per-face targets (layout of energy.triangle_metric).
+  Eigen::VectorXd element_targets;
+  /// The weight k of this constraint's energy; unset means the energy block's default.
+  std::optional<double> weight;
+};
+
+struct DeformationSetup {
+  DeformationWeights weights;
+  std::vector<int> fixed;  ///< vertices held at their undeformed positions (sorted, unique)
+  std::vector<DeformationConstraint> constraints;
+  SolverOptions solver;
+  /// Iterative re-initialization (3.4): after a solve, the result becomes the reference of the
+  /// preservation energies and the solve is repeated, this many extra times.
+  int reinitializations = 0;
+};
+
+/// Builds a setup from the JSON document of a constraints file (see docs/constraints.md),
+/// resolving every selector on `mesh`. `source` names the file in messages. Throws
+/// formwork::Error with a one-line message naming the file, the entry (e.g.
+/// "constraints[2] (area): patch.sphere") and the problem: unknown keys, wrong types, empty
+/// selections, both or neither of target and factor.
+DeformationSetup ParseDeformationSetup(const nlohmann::json& document, const Mesh& mesh,
+                                       const std::string& source);
+
+/// Reads and parses a constraints file; JSON syntax errors name the line and column.
+DeformationSetup ReadDeformationSetup(const std::string& path, const Mesh& mesh);
+
+}  // namespace formwork

@@ -1,0 +1,291 @@
+// SPDX-License-Identifier: MIT
+// The deformation pipeline: energy blocks from plugins -> one ceres::Problem -> Solve ->
+// constraint report. Hard constraints make parameter blocks constant (3.3.2).
+#include "formwork/deformation.h"
+
+#include <ceres/problem.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <unordered_set>
+
+#include <fmt/format.h>
+
+#include "formwork/error.h"
+
+namespace formwork {
+
+namespace {
+
+// Energy block id for each scalar constraint type.
+std::string BlockIdOf(const std::string& type) { return "energy." + type; }
+
+// Everything that must stay alive while the problem is solved: the cost functions may refer
+// to the context's arrays.
+struct BuiltTerm {
+  std::string name;
+  std::unique_ptr<EnergyBlock> block;
+  EnergyContext context;
+  std::vector<ceres::ResidualBlockId> residual_blocks;
+};
+
+class ProblemBuilder {
+ public:
+  ProblemBuilder(const Mesh& reference, const PluginRegistry& registry, double* positions,
+                 const Eigen::VectorXd* vertex_weights)
+      : reference_(reference), registry_(registry), positions_(positions),
+        vertex_weights_(vertex_weights) {}
+
+  std::unique_ptr<EnergyBlock> Create(const std::string& id, ParameterValues parameters,
+                                      const std::string& owner) const {
+    const EnergyBlockDescriptor* descriptor = registry_.FindEnergyBlock(id);
+    if (descriptor == nullptr) {
+      throw Error(owner, fmt::format("needs the energy block '{}', which no loaded plugin provides "
+                                     "(see formwork plugins)", id));
+    }
+    return descriptor->create(ResolveParameters(id, descriptor->parameters, parameters));
+  }
+
+  // Adds a term; the context's pointers must outlive Solve.
+  BuiltTerm& Add(const std::string& name, std::unique_ptr<EnergyBlock> block, EnergySelection selection,
+                 const double* targets = nullptr) {
+    auto term = std::make_unique<BuiltTerm>();
+    term->name = name;
+    term->block = std::move(block);
+    term->context.reference = &reference_;
+    term->context.positions = positions_;
+    term->context.targets = targets;
+    term->context.vertex_weights = vertex_weights_;
+    term->context.selection = selection;
+    std::vector<ceres::ResidualBlockId> before;
+    problem_.GetResidualBlocks(&before);
+    const std::unordered_set<ceres::ResidualBlockId> old(before.begin(), before.end());
+    term->block->AddResiduals(term->context, &problem_);
+    std::vector<ceres::ResidualBlockId> after;
+    problem_.GetResidualBlocks(&after);
+    for (ceres::ResidualBlockId id : after) {
+      if (old.count(id) == 0) term->residual_blocks.push_back(id);
+    }
+    terms_.push_back(std::move(term));
+    return *terms_.back();
+  }
+
+  // Vertices no energy uses are not in the problem (a parameter block without residuals would
+  // make J^T J singular); they simply keep their positions.
+  void SetConstant(int vertex) {
+    if (problem_.HasParameterBlock(positions_ + 3 * vertex)) {
+      problem_.SetParameterBlockConstant(positions_ + 3 * vertex);
+    }
+  }
+
+  std::vector<NamedResidualGroup> Groups() const {
+    std::vector<NamedResidualGroup> groups;
+    for (const auto& term : terms_) {
+      if (!term->residual_blocks.empty()) groups.push_back({term->name, term->residual_blocks});
+    }
+    return groups;
+  }
+
+  ceres::Problem& problem() { return problem_; }
+
+ private:
+  const Mesh& reference_;
+  const PluginRegistry& registry_;
+  double* positions_;
+  const Eigen::VectorXd* vertex_weights_;
+  ceres::Problem problem_;
+  std::vector<std::unique_ptr<BuiltTerm>> terms_;
+};
+
+ParameterValues WeightParameter(std::optional<double> weight) {
+  ParameterValues values;
+  if (weight) values["weight"] = *weight;
+  return values;
+}
+
+double RelativeError(double achieved, double target) {
+  const double error = std::abs(achieved - target);
+  return target != 0.0 ? error / std::abs(target) : error;
+}
+
+// A scalar constraint with its block and resolved target.
+struct ScalarConstraint {
+  const DeformationConstraint* spec;
+  std::unique_ptr<EnergyBlock> block;
+  EnergySelection selection;
+  double initial = 0;
+  double target = 0;
+};
+
+}  // namespace
+
+DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup,
+                         const PluginRegistry& registry) {
+  if (reference_in.num_faces() == 0) throw Error("deform", "the mesh has no faces");
+  const int num_vertices = reference_in.num_vertices();
+  const Eigen::VectorXd* vertex_weights =
+      setup.weights.vertex_weights ? &*setup.weights.vertex_weights : nullptr;
+  if (vertex_weights != nullptr && vertex_weights->size() != num_vertices) {
+    throw Error("deform", fmt::format("{} per-vertex weights for {} vertices", vertex_weights->size(), num_vertices));
+  }
+
+  // Targets of position constraints and the set of hard-constrained vertices.
+  const Positions undeformed = reference_in.positions();
+  Positions position_targets = undeformed;
+  std::vector<bool> hard(num_vertices, false);
+  for (int v : setup.fixed) hard.at(v) = true;
+  for (const DeformationConstraint& c : setup.constraints) {
+    if (c.type != "position") continue;
+    for (int v : c.vertices) {
+      position_targets.row(v) = undeformed.row(v) + c.translate.transpose();
+      if (!c.soft) hard.at(v) = true;
+    }
+  }
+
+  DeformationResult result;
+  Mesh reference = reference_in;  // re-initialization (3.4) replaces its geometry
+  Positions x = undeformed;
+  std::vector<ScalarConstraint> scalars;
+  const int rounds = 1 + setup.reinitializations;
+  for (int round = 0; round < rounds; ++round) {
+    // Hard positions start at their targets; the solver never moves them.
+    for (int v = 0; v < num_vertices; ++v) {
+      if (hard[v]) x.row(v) = position_targets.row(v);
+    }
+    ProblemBuilder builder(reference, registry, x.data(), vertex_weights);
+    const DeformationWeights& w = setup.weights;
+    if (w.conformal > 0) {
+      ParameterValues p{{"weight", w.conformal}, {"form", w.conformal_form}};
+      builder.Add("energy.conformal", builder.Create("energy.conformal", p, "weights.conformal"), {});
+    }
+    if (w.areal > 0) {
+      builder.Add("energy.areal", builder.Create("energy.areal", {{"weight", w.areal}}, "weights.areal"), {});
+    }
+    if (w.curvature > 0) {
+      builder.Add("energy.curvature", builder.Create("energy.curvature", {{"weight", w.curvature}}, "weights.curvature"), {});
+    }
+    if (w.position > 0) {
+      // Soft positions of all vertices towards the undeformed mesh, against rigid drift.
+      builder.Add("energy.position", builder.Create("energy.position", {{"weight", w.position}}, "weights.position"),
+                  {}, undeformed.data());
+    }
+
+    scalars.clear();
+    for (const DeformationConstraint& c : setup.constraints) {
+      if (c.type == "position") {
+        if (!c.soft) continue;
+        const double weight = c.weight ? *c.weight : (w.position > 0 ? w.position : 1.0);
+        EnergySelection selection;
+        selection.vertices = &c.vertices;
+        builder.Add(c.label, builder.Create("energy.position", {{"weight", weight}}, c.label), selection,
+                    position_targets.data());
+        continue;
+      }
+      ScalarConstraint s;
+      s.spec = &c;
+      s.block = builder.Create(BlockIdOf(c.type), WeightParameter(c.weight), c.label);
+      s.selection.path = &c.path;
+      s.selection.faces = &c.faces;
+      if (c.element_targets.size() > 0) s.selection.targets_per_element = &c.element_targets;
+      // Initial value and absolute target are measured on the undeformed mesh, once.
+      EnergyContext measure_context;
+      measure_context.reference = &reference_in;
+      Positions undeformed_copy = undeformed;
+      measure_context.positions = undeformed_copy.data();
+      measure_context.selection = s.selection;
+      const std::optional<double> initial = s.block->Measure(measure_context);
+      if (c.factor && !initial) {
+        throw Error(c.label, "this constraint type cannot measure its current value: give 'target'");
+      }
+      s.initial = initial.value_or(std::nan(""));
+      s.target = c.target ? *c.target : *c.factor * s.initial;
+      s.selection.target = s.target;
+      scalars.push_back(std::move(s));
+    }
+    for (ScalarConstraint& s : scalars) {
+      // The builder owns a fresh block per round; `s.block` stays for measuring.
+      builder.Add(s.spec->label, builder.Create(BlockIdOf(s.spec->type), WeightParameter(s.spec->weight), s.spec->label),
+                  s.selection);
+    }
+    for (int v = 0; v < num_vertices; ++v) {
+      if (hard[v]) builder.SetConstant(v);
+    }
+    result.summary = Solve(builder.problem(), setup.solver, builder.Groups());
+    if (!x.allFinite()) {
+      // Solve guarantees a finite iterate; this guards the contract of DeformationResult.
+      throw Error("deform", "the solver returned non-finite positions");
+    }
+    if (result.summary.termination == "cancelled" || result.summary.termination.rfind("failed", 0) == 0) break;
+    if (round + 1 < rounds) reference.SetPositions(x);
+    result.solves = round + 1;
+  }
+  result.positions = x;
+
+  // The report: scalar constraints measured by their blocks, positions by distance.
+  for (ScalarConstraint& s : scalars) {
+    EnergyContext context;
+    context.reference = &reference_in;
+    context.positions = x.data();
+    context.selection = s.selection;
+    ConstraintOutcome outcome;
+    outcome.type = s.spec->type;
+    outcome.label = s.spec->label;
+    outcome.target = s.target;
+    outcome.initial = s.initial;
+    outcome.achieved = s.block->Measure(context).value_or(std::nan(""));
+    outcome.relative_error = RelativeError(outcome.achieved, outcome.target);
+    result.constraints.push_back(outcome);
+  }
+  for (const DeformationConstraint& c : setup.constraints) {
+    if (c.type != "position") continue;
+    ConstraintOutcome outcome;
+    outcome.type = c.type;
+    outcome.label = c.label;
+    outcome.target = c.translate.norm();
+    double displacement = 0, worst = 0;
+    for (int v : c.vertices) {
+      displacement += (x.row(v) - undeformed.row(v)).norm();
+      worst = std::max(worst, (x.row(v) - position_targets.row(v)).norm());
+    }
+    outcome.achieved = c.vertices.empty() ? 0 : displacement / c.vertices.size();
+    outcome.relative_error = outcome.target > 0 ? worst / outcome.target : worst;
+    result.constraints.push_back(outcome);
+  }
+  return result;
+}
+
+nlohmann::json DeformationResult::ToJson() const {
+  nlohmann::json json;
+  json["converged"] = summary.converged;
+  json["termination"] = summary.termination;
+  json["iterations"] = summary.iterations;
+  json["seconds"] = summary.seconds;
+  json["minimizer"] = summary.minimizer;
+  json["solves"] = solves;
+  json["initial_cost"] = summary.initial_cost;
+  json["final_cost"] = summary.final_cost;
+  json["symbolic_factorizations"] = summary.symbolic_factorizations;
+  // JSON has no NaN: a value that could not be measured is null.
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  json["constraints"] = nlohmann::json::array();
+  for (const ConstraintOutcome& c : constraints) {
+    json["constraints"].push_back({{"type", c.type}, {"label", c.label}, {"target", number(c.target)},
+                                   {"initial", number(c.initial)}, {"achieved", number(c.achieved)},
+                                   {"relative_error", number(c.relative_error)}});
+  }
+  json["iterations_report"] = nlohmann::json::array();
+  for (const IterationReport& r : summary.iterations_report) {
+    nlohmann::json energies = nlohmann::json::object();
+    for (const auto& [name, value] : r.block_energies) energies[name] = value;
+    json["iterations_report"].push_back({{"iteration", r.iteration}, {"cost", r.cost},
+                                         {"max_gradient", r.max_gradient}, {"step_size", r.step_size},
+                                         {"evaluate_seconds", r.evaluate_seconds},
+                                         {"assemble_seconds", r.assemble_seconds},
+                                         {"factor_seconds", r.factor_seconds},
+                                         {"block_energies", energies}});
+  }
+  return json;
+}
+
+}  // namespace formwork

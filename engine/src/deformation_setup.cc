@@ -1,0 +1,357 @@
+// SPDX-License-Identifier: MIT
+// Parsing of constraints files into a DeformationSetup, with messages that name the file, the
+// entry and the problem.
+#include "formwork/deformation_setup.h"
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "formwork/error.h"
+#include "formwork/selection.h"
+
+namespace formwork {
+
+namespace {
+
+using Json = nlohmann::json;
+
+// A JSON value together with its place in the document ("constraints[2].patch.sphere"), so
+// every check can say where it failed.
+class Entry {
+ public:
+  Entry(const Json& value, std::string source, std::string where)
+      : value_(value), source_(std::move(source)), where_(std::move(where)) {}
+
+  const Json& value() const { return value_; }
+  const std::string& where() const { return where_; }
+
+  [[noreturn]] void Fail(const std::string& problem) const {
+    throw Error(source_, where_.empty() ? problem : where_ + ": " + problem);
+  }
+
+  bool Has(const std::string& key) const { return value_.is_object() && value_.contains(key); }
+
+  Entry Child(const std::string& key) const {
+    if (!Has(key)) Fail(fmt::format("missing key '{}'", key));
+    return Entry(value_.at(key), source_, where_.empty() ? key : where_ + "." + key);
+  }
+  Entry Element(size_t index) const {
+    return Entry(value_.at(index), source_, fmt::format("{}[{}]", where_, index));
+  }
+
+  void RequireObject(const std::set<std::string>& allowed) const {
+    if (!value_.is_object()) Fail("expected an object");
+    for (const auto& [key, unused] : value_.items()) {
+      if (allowed.count(key) == 0) {
+        std::string names;
+        for (const auto& name : allowed) names += (names.empty() ? "" : ", ") + name;
+        Fail(fmt::format("unknown key '{}' (expected one of: {})", key, names));
+      }
+    }
+  }
+
+  double Number() const {
+    if (!value_.is_number()) Fail(fmt::format("expected a number, got {}", value_.dump()));
+    return value_.get<double>();
+  }
+  double PositiveNumber() const {
+    const double v = Number();
+    if (!(v > 0)) Fail(fmt::format("must be positive, got {}", v));
+    return v;
+  }
+  double NonNegativeNumber() const {
+    const double v = Number();
+    if (!(v >= 0)) Fail(fmt::format("must not be negative, got {}", v));
+    return v;
+  }
+  int Integer() const {
+    if (!value_.is_number_integer()) Fail(fmt::format("expected an integer, got {}", value_.dump()));
+    return value_.get<int>();
+  }
+  bool Boolean() const {
+    if (!value_.is_boolean()) Fail(fmt::format("expected true or false, got {}", value_.dump()));
+    return value_.get<bool>();
+  }
+  std::string String() const {
+    if (!value_.is_string()) Fail(fmt::format("expected a string, got {}", value_.dump()));
+    return value_.get<std::string>();
+  }
+  Eigen::Vector3d Vector3() const {
+    if (!value_.is_array() || value_.size() != 3) Fail(fmt::format("expected [x, y, z], got {}", value_.dump()));
+    Eigen::Vector3d v;
+    for (size_t k = 0; k < 3; ++k) v[k] = Element(k).Number();
+    return v;
+  }
+  std::vector<int> Integers() const {
+    if (!value_.is_array()) Fail(fmt::format("expected a list of indices, got {}", value_.dump()));
+    std::vector<int> out;
+    for (size_t k = 0; k < value_.size(); ++k) out.push_back(Element(k).Integer());
+    return out;
+  }
+  /// Runs a selector function, prefixing its error with this entry's place.
+  template <typename F>
+  auto Select(F&& select) const {
+    try {
+      return select();
+    } catch (const Error& e) {
+      Fail(e.what());
+    }
+  }
+
+ private:
+  const Json& value_;
+  std::string source_;
+  std::string where_;
+};
+
+// The one key of a selector object, e.g. {"box": {...}} -> "box".
+std::string SelectorKind(const Entry& entry, const std::set<std::string>& kinds) {
+  if (!entry.value().is_object() || entry.value().empty()) {
+    entry.Fail("expected a selector object");
+  }
+  std::string kind;
+  for (const auto& [key, unused] : entry.value().items()) {
+    if (kinds.count(key) > 0) {
+      if (!kind.empty()) entry.Fail(fmt::format("two selectors, '{}' and '{}': give one", kind, key));
+      kind = key;
+    }
+  }
+  if (kind.empty()) {
+    std::string names;
+    for (const auto& name : kinds) names += (names.empty() ? "" : ", ") + name;
+    entry.Fail(fmt::format("no selector (expected one of: {})", names));
+  }
+  return kind;
+}
+
+std::vector<int> ParseVertexSelector(const Entry& entry, const Mesh& mesh) {
+  if (entry.value().is_array()) return entry.Select([&] { return SelectVertices(mesh, entry.Integers()); });
+  const std::string kind = SelectorKind(entry, {"box", "sphere", "below_plane", "list"});
+  entry.RequireObject({kind});
+  const Entry e = entry.Child(kind);
+  if (kind == "box") {
+    e.RequireObject({"min", "max"});
+    const Eigen::Vector3d min = e.Child("min").Vector3(), max = e.Child("max").Vector3();
+    return e.Select([&] { return SelectVerticesInBox(mesh, min, max); });
+  }
+  if (kind == "sphere") {
+    e.RequireObject({"center", "radius"});
+    const Eigen::Vector3d center = e.Child("center").Vector3();
+    const double radius = e.Child("radius").PositiveNumber();
+    return e.Select([&] { return SelectVerticesInSphere(mesh, center, radius); });
+  }
+  if (kind == "below_plane") {
+    e.RequireObject({"point", "normal"});
+    const Eigen::Vector3d point = e.Child("point").Vector3(), normal = e.Child("normal").Vector3();
+    if (normal.norm() == 0) e.Child("normal").Fail("the normal must not be zero");
+    return e.Select([&] { return SelectVerticesBelowPlane(mesh, point, normal); });
+  }
+  return e.Select([&] { return SelectVertices(mesh, e.Integers()); });
+}
+
+SurfacePath ParsePathSelector(const Entry& entry, const Mesh& mesh) {
+  const std::string kind = SelectorKind(entry, {"plane", "vertices"});
+  if (kind == "plane") {
+    entry.RequireObject({"plane"});
+    const Entry e = entry.Child("plane");
+    e.RequireObject({"point", "normal"});
+    const Eigen::Vector3d point = e.Child("point").Vector3(), normal = e.Child("normal").Vector3();
+    if (normal.norm() == 0) e.Child("normal").Fail("the normal must not be zero");
+    return e.Select([&] { return PlaneSection(mesh, point, normal); });
+  }
+  entry.RequireObject({"vertices", "closed"});
+  const bool closed = entry.Has("closed") && entry.Child("closed").Boolean();
+  const Entry e = entry.Child("vertices");
+  const std::vector<int> vertices = e.Integers();
+  if (vertices.size() < 2) e.Fail("a path needs at least two vertices");
+  return e.Select([&] { return ShortestSurfacePath(mesh, vertices, closed); });
+}
+
+std::vector<int> ParsePatchSelector(const Entry& entry, const Mesh& mesh) {
+  const std::string kind = SelectorKind(entry, {"sphere", "box", "faces", "inside_path"});
+  entry.RequireObject({kind});
+  const Entry e = entry.Child(kind);
+  if (kind == "sphere") {
+    e.RequireObject({"center", "radius"});
+    const Eigen::Vector3d center = e.Child("center").Vector3();
+    const double radius = e.Child("radius").PositiveNumber();
+    return e.Select([&] { return SelectFacesInSphere(mesh, center, radius); });
+  }
+  if (kind == "box") {
+    e.RequireObject({"min", "max"});
+    const Eigen::Vector3d min = e.Child("min").Vector3(), max = e.Child("max").Vector3();
+    return e.Select([&] { return SelectFacesInBox(mesh, min, max); });
+  }
+  if (kind == "faces") return e.Select([&] { return SelectFaces(mesh, e.Integers()); });
+  e.RequireObject({"path", "seed_face"});
+  const SurfacePath boundary = ParsePathSelector(e.Child("path"), mesh);
+  const int seed = e.Child("seed_face").Integer();
+  return e.Select([&] { return SelectFacesInsidePath(mesh, boundary, seed); });
+}
+
+void ParseWeights(const Entry& entry, const Mesh& mesh, DeformationWeights& weights) {
+  entry.RequireObject({"conformal", "areal", "curvature", "position", "conformal_form", "per_vertex"});
+  if (entry.Has("conformal")) weights.conformal = entry.Child("conformal").NonNegativeNumber();
+  if (entry.Has("areal")) weights.areal = entry.Child("areal").NonNegativeNumber();
+  if (entry.Has("curvature")) weights.curvature = entry.Child("curvature").NonNegativeNumber();
+  if (entry.Has("position")) weights.position = entry.Child("position").NonNegativeNumber();
+  if (entry.Has("conformal_form")) {
+    const Entry form = entry.Child("conformal_form");
+    weights.conformal_form = form.String();
+    if (weights.conformal_form != "incircle" && weights.conformal_form != "cotangent" &&
+        weights.conformal_form != "angle") {
+      form.Fail(fmt::format("unknown form '{}' (expected incircle, cotangent or angle)", weights.conformal_form));
+    }
+  }
+  if (entry.Has("per_vertex")) {
+    const Entry list = entry.Child("per_vertex");
+    if (!list.value().is_array() || static_cast<int>(list.value().size()) != mesh.num_vertices()) {
+      list.Fail(fmt::format("expected a list of {} numbers (one per vertex)", mesh.num_vertices()));
+    }
+    Eigen::VectorXd values(mesh.num_vertices());
+    for (int v = 0; v < mesh.num_vertices(); ++v) values[v] = list.Element(v).NonNegativeNumber();
+    weights.vertex_weights = values;
+  }
+}
+
+void ParseSolver(const Entry& entry, DeformationSetup& setup) {
+  entry.RequireObject({"minimizer", "max_iterations", "gradient_tolerance", "step_tolerance",
+                       "function_tolerance", "threads", "reinitializations"});
+  SolverOptions& options = setup.solver;
+  if (entry.Has("minimizer")) {
+    const Entry e = entry.Child("minimizer");
+    const std::string name = e.String();
+    if (name == "gauss_newton") {
+      options.minimizer = SolverOptions::Minimizer::kGaussNewton;
+    } else if (name == "levenberg_marquardt") {
+      options.minimizer = SolverOptions::Minimizer::kLevenbergMarquardt;
+    } else {
+      e.Fail(fmt::format("unknown minimizer '{}' (expected gauss_newton or levenberg_marquardt)", name));
+    }
+  }
+  if (entry.Has("max_iterations")) {
+    options.max_iterations = entry.Child("max_iterations").Integer();
+    if (options.max_iterations < 0) entry.Child("max_iterations").Fail("must not be negative");
+  }
+  if (entry.Has("gradient_tolerance")) options.gradient_tolerance = entry.Child("gradient_tolerance").NonNegativeNumber();
+  if (entry.Has("step_tolerance")) options.step_tolerance = entry.Child("step_tolerance").NonNegativeNumber();
+  if (entry.Has("function_tolerance")) options.function_tolerance = entry.Child("function_tolerance").NonNegativeNumber();
+  if (entry.Has("threads")) {
+    options.num_threads = entry.Child("threads").Integer();
+    if (options.num_threads < 1) entry.Child("threads").Fail("must be at least 1");
+  }
+  if (entry.Has("reinitializations")) {
+    setup.reinitializations = entry.Child("reinitializations").Integer();
+    if (setup.reinitializations < 0) entry.Child("reinitializations").Fail("must not be negative");
+  }
+}
+
+DeformationConstraint ParseConstraint(const Entry& entry, const Mesh& mesh, size_t index) {
+  if (!entry.value().is_object()) entry.Fail("expected an object");
+  DeformationConstraint c;
+  c.type = entry.Child("type").String();
+  c.label = fmt::format("constraints[{}] ({})", index, c.type);
+  const std::set<std::string> scalar_keys = {"type", "target", "factor", "weight", "name"};
+  auto with = [&](std::set<std::string> keys, std::initializer_list<const char*> extra) {
+    for (const char* k : extra) keys.insert(k);
+    return keys;
+  };
+  if (c.type == "length" || c.type == "normal_curvature" || c.type == "path_curvature") {
+    entry.RequireObject(with(scalar_keys, {"path"}));
+    c.path = ParsePathSelector(entry.Child("path"), mesh);
+  } else if (c.type == "area") {
+    entry.RequireObject(with(scalar_keys, {"patch"}));
+    c.faces = ParsePatchSelector(entry.Child("patch"), mesh);
+  } else if (c.type == "position") {
+    entry.RequireObject({"type", "vertices", "translate", "soft", "weight", "name"});
+    c.vertices = ParseVertexSelector(entry.Child("vertices"), mesh);
+    if (entry.Has("translate")) c.translate = entry.Child("translate").Vector3();
+    if (entry.Has("soft")) c.soft = entry.Child("soft").Boolean();
+  } else if (c.type == "triangle_metric") {
+    entry.RequireObject({"type", "patch", "targets", "weight", "name"});
+    c.faces = ParsePatchSelector(entry.Child("patch"), mesh);
+    const Entry targets = entry.Child("targets");
+    if (!targets.value().is_array()) targets.Fail("expected a list of numbers");
+    c.element_targets.resize(static_cast<Eigen::Index>(targets.value().size()));
+    for (size_t k = 0; k < targets.value().size(); ++k) c.element_targets[k] = targets.Element(k).Number();
+  } else {
+    entry.Child("type").Fail(fmt::format(
+        "unknown constraint type '{}' (expected length, area, normal_curvature, path_curvature, "
+        "position or triangle_metric)", c.type));
+  }
+  if (entry.Has("name")) c.label = fmt::format("constraints[{}] ({} '{}')", index, c.type, entry.Child("name").String());
+  if (entry.Has("weight")) c.weight = entry.Child("weight").NonNegativeNumber();
+  const bool scalar = c.type != "position" && c.type != "triangle_metric";
+  if (scalar) {
+    const bool has_target = entry.Has("target"), has_factor = entry.Has("factor");
+    if (has_target == has_factor) {
+      entry.Fail(c.type == "path_curvature" && !has_target
+                     ? "give 'target' (0 straightens the path) or 'factor'"
+                     : "give exactly one of 'target' (absolute) and 'factor' (of the current value)");
+    }
+    if (has_target) c.target = entry.Child("target").Number();
+    if (has_factor) c.factor = entry.Child("factor").Number();
+    if ((c.type == "length" || c.type == "area") && ((c.target && *c.target <= 0) || (c.factor && *c.factor <= 0))) {
+      entry.Child(has_target ? "target" : "factor").Fail(fmt::format("a {} target must be positive", c.type));
+    }
+  }
+  return c;
+}
+
+int LineOfOffset(const std::string& text, size_t offset) {
+  offset = std::min(offset, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
+}
+
+}  // namespace
+
+DeformationSetup ParseDeformationSetup(const Json& document, const Mesh& mesh, const std::string& source) {
+  const Entry root(document, source, "");
+  root.RequireObject({"weights", "fixed", "constraints", "solver", "description"});
+  DeformationSetup setup;
+  if (root.Has("weights")) ParseWeights(root.Child("weights"), mesh, setup.weights);
+  if (root.Has("fixed")) {
+    const Entry fixed = root.Child("fixed");
+    if (!fixed.value().is_array()) fixed.Fail("expected a list of vertex selectors");
+    std::set<int> all;
+    for (size_t k = 0; k < fixed.value().size(); ++k) {
+      for (int v : ParseVertexSelector(fixed.Element(k), mesh)) all.insert(v);
+    }
+    setup.fixed.assign(all.begin(), all.end());
+  }
+  if (root.Has("constraints")) {
+    const Entry list = root.Child("constraints");
+    if (!list.value().is_array()) list.Fail("expected a list of constraints");
+    for (size_t k = 0; k < list.value().size(); ++k) {
+      setup.constraints.push_back(ParseConstraint(list.Element(k), mesh, k));
+    }
+  }
+  if (root.Has("solver")) ParseSolver(root.Child("solver"), setup);
+  return setup;
+}
+
+DeformationSetup ReadDeformationSetup(const std::string& path, const Mesh& mesh) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw Error(path, "cannot open the constraints file");
+  std::ostringstream buffer;
+  buffer << stream.rdbuf();
+  const std::string text = buffer.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(path, "the file is empty");
+  Json document;
+  try {
+    document = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // nlohmann reports a byte offset; users need the line.
+    const std::string message = e.what();
+    const size_t colon = message.rfind(": ");
+    throw Error(SourceLocation(path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)),
+                "invalid JSON: " + (colon == std::string::npos ? message : message.substr(colon + 2)));
+  }
+  return ParseDeformationSetup(document, mesh, path);
+}
+
+}  // namespace formwork

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// Python binding of constraint-based deformation: formwork.deform(mesh, setup, progress).
+// The setup is the constraints-file document as a dict (docs/constraints.md).
+#include <exception>
+
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "formwork/deformation.h"
+#include "formwork/plugin_loader.h"
+
+namespace formwork::python {
+
+void BindDeformation(py::module_& m) {
+  m.def(
+      "deform",
+      [](const Mesh& mesh, const py::object& setup_document, const py::object& progress) {
+        // Through JSON text: the dict is validated by exactly the parser of constraints files.
+        const std::string text = py::module_::import("json").attr("dumps")(setup_document).cast<std::string>();
+        DeformationSetup setup = ParseDeformationSetup(nlohmann::json::parse(text), mesh, "setup");
+        std::exception_ptr callback_error;
+        if (!progress.is_none()) {
+          setup.solver.callback = [&progress, &callback_error](const IterationReport& r) {
+            py::gil_scoped_acquire gil;
+            try {
+              py::dict report;
+              report["iteration"] = r.iteration;
+              report["cost"] = r.cost;
+              report["max_gradient"] = r.max_gradient;
+              report["step_size"] = r.step_size;
+              report["evaluate_seconds"] = r.evaluate_seconds;
+              report["factor_seconds"] = r.factor_seconds;
+              const py::object answer = progress(report);
+              return answer.is_none() || answer.cast<bool>();
+            } catch (...) {
+              // A Python exception must not unwind through the solver: cancel, re-raise below.
+              callback_error = std::current_exception();
+              return false;
+            }
+          };
+        }
+        DeformationResult result;
+        {
+          // Long solves run without the GIL; the callback takes it back for each report.
+          py::gil_scoped_release release;
+          result = Deform(mesh, setup, GlobalPluginRegistry());
+        }
+        if (callback_error) std::rethrow_exception(callback_error);
+        Mesh deformed = mesh;
+        deformed.SetPositions(result.positions);
+        return py::make_tuple(deformed, JsonToPython(result.ToJson()));
+      },
+      py::arg("mesh"), py::arg("setup"), py::arg("progress") = py::none(), R"doc(
+Constraint-based deformation (thesis 3.3, 3.4), as `formwork deform` does.
+
+mesh: the undeformed Mesh. setup: a dict with the keys of a constraints file (weights, fixed,
+constraints, solver; see docs/constraints.md); errors name the entry, e.g.
+"setup: constraints[0].path: no selector". progress: optional callable taking a dict
+(iteration, cost, max_gradient, step_size, evaluate_seconds, factor_seconds) after every
+iteration; returning False cancels (the result is then the last accepted iterate).
+
+Returns (deformed Mesh, report dict): the report has converged, termination, iterations,
+seconds, minimizer, initial_cost, final_cost and per constraint type, label, target, initial,
+achieved and relative_error. The deformed vertices are `deformed.vertices` (#V x 3 float64).
+)doc");
+}
+
+}  // namespace formwork::python
