@@ -2,6 +2,7 @@
 // Plane sections: exact polygon perimeters on a cylinder and a torus, planes through vertices,
 // open sections of a grid ending on its boundary, the loop nearest to the given point, errors.
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <set>
 
@@ -166,6 +167,41 @@ TEST(PlaneSection, OpenGridSectionEndsOnTheBoundary) {
     }
     ASSERT_EQ(corners.size(), 2u);
     EXPECT_TRUE(om.is_boundary(om.edge_handle(om.find_halfedge(corners[0], corners[1]))));
+  }
+}
+
+TEST(PlaneSection, IcosphereEquatorThroughVertices) {
+  // Subdivision 3 has 32 vertices exactly on z = 0; the section passes through them.
+  const Mesh sphere = MakeIcosphere(1.0, 3);
+  const SurfacePath loop = PlaneSection(sphere, {0, 0, 0}, {0, 0, 1});
+  EXPECT_TRUE(loop.closed);
+  ExpectOnPlaneAndEdges(sphere, loop, {0, 0, 0}, {0, 0, 1});
+  int at_vertices = 0;
+  for (const MeshPoint& p : loop.points) at_vertices += testing::VertexOf(sphere, p) >= 0;
+  EXPECT_EQ(at_vertices, 32);
+  EXPECT_LT(loop.Length(sphere), 2 * M_PI);
+  EXPECT_GT(loop.Length(sphere), 0.99 * 2 * M_PI);
+}
+
+TEST(PlaneSection, RandomPlanesThroughVerticesAreCleanClosedCurves) {
+  // Planes through a vertex in random directions: the snapped-vertex case at every step. On a
+  // closed mesh every section is closed, lies on the plane and has no zero-length segment.
+  const Mesh torus = MakeTorus(2.0, 0.6, 20, 11);
+  std::srand(7);
+  auto uniform = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  for (int trial = 0; trial < 200; ++trial) {
+    const int v = std::rand() % torus.num_vertices();
+    const Eigen::Vector3d point = torus.point(v), normal(uniform(), uniform(), uniform());
+    const SurfacePath path = PlaneSection(torus, point, normal);
+    ASSERT_TRUE(path.closed) << "trial " << trial;
+    ASSERT_GE(path.points.size(), 3u);
+    ExpectOnPlaneAndEdges(torus, path, point, normal);
+    const size_t n = path.points.size();
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_GT((path.points[(i + 1) % n].Position(torus) - path.points[i].Position(torus)).norm(),
+                1e-9)
+          << "trial " << trial << " segment " << i;
+    }
   }
 }
 
