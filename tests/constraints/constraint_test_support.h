@@ -8,6 +8,8 @@
 #include <ceres/problem.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -171,6 +173,56 @@ inline SurfacePath RandomFacePath(const Mesh& mesh, int num_points, bool closed,
     path.points.push_back(point);
   }
   return path;
+}
+
+// A walk over faces that share an edge, one random interior point per face: short segments
+// as on a real surface path, every point depending on three vertices.
+inline SurfacePath FaceWalkPath(const Mesh& mesh, int num_points, unsigned seed) {
+  const FaceIndices faces = mesh.faces();
+  std::vector<std::vector<int>> neighbours(faces.rows());
+  for (int f = 0; f < faces.rows(); ++f) {
+    for (int g = f + 1; g < faces.rows(); ++g) {
+      int shared = 0;
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) shared += faces(f, i) == faces(g, j);
+      }
+      if (shared == 2) {
+        neighbours[f].push_back(g);
+        neighbours[g].push_back(f);
+      }
+    }
+  }
+  std::mt19937 generator(seed);
+  std::uniform_real_distribution<double> uniform(0.1, 1.0);
+  SurfacePath path;
+  int face = std::uniform_int_distribution<int>(0, faces.rows() - 1)(generator), previous = -1;
+  for (int i = 0; i < num_points; ++i) {
+    MeshPoint point;
+    point.face = face;
+    point.barycentric = Eigen::Vector3d(uniform(generator), uniform(generator), uniform(generator));
+    point.barycentric /= point.barycentric.sum();
+    path.points.push_back(point);
+    std::vector<int> options;
+    for (int g : neighbours[face]) {
+      if (g != previous) options.push_back(g);
+    }
+    previous = face;
+    face = options[std::uniform_int_distribution<int>(0, static_cast<int>(options.size()) - 1)(generator)];
+  }
+  return path;
+}
+
+// Vertices with |z - z0| < 1e-9, sorted by the angle around the z axis.
+inline std::vector<int> RingAtHeight(const Mesh& mesh, double z0) {
+  const Positions p = mesh.positions();
+  std::vector<int> ring;
+  for (int v = 0; v < p.rows(); ++v) {
+    if (std::abs(p(v, 2) - z0) < 1e-9) ring.push_back(v);
+  }
+  std::sort(ring.begin(), ring.end(), [&](int a, int b) {
+    return std::atan2(p(a, 1), p(a, 0)) < std::atan2(p(b, 1), p(b, 0));
+  });
+  return ring;
 }
 
 // The MeshPoint at (x, y) on a mesh in the z = 0 plane: the face whose triangle contains it.
