@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Plugin "energy_areal": the areal (area-preservation) energy of thesis eqs. (3.8) and (3.10),
 //   E_areal_M = 1 / A_M * sum_f A_f (A_f / A'_f + A'_f / A_f),
-// one residual per face with A_f and A_M from the reference mesh. Scale invariant (3.3.3): the
+// one residual per face with A_f and A_M from the reference mesh (optional per-vertex weights
+// multiply each face's term by the mean of its three vertex weights). Scale invariant (3.3.3): the
 // face weights A_f / A_M sum to 1 and each E_areal_f depends only on the ratio A'_f / A_f.
 #include <ceres/problem.h>
 
@@ -21,6 +22,31 @@ namespace {
 
 constexpr const char* kId = "energy.areal";
 
+// The optional per-vertex weights (adaptive weights) must be #V finite values >= 0. Checked
+// before any residual is added, so a bad input leaves the problem untouched.
+void CheckVertexWeights(const EnergyContext& context, int num_vertices) {
+  if (!context.vertex_weights) return;
+  const Eigen::VectorXd& weights = *context.vertex_weights;
+  if (weights.size() != num_vertices) {
+    throw Error(kId, std::to_string(weights.size()) + " per-vertex weights for " +
+                         std::to_string(num_vertices) + " vertices");
+  }
+  for (int v = 0; v < num_vertices; ++v) {
+    if (!(weights[v] >= 0) || !std::isfinite(weights[v])) {
+      throw Error(kId, "per-vertex weight " + std::to_string(weights[v]) + " of vertex " +
+                           std::to_string(v) + " is not a finite value >= 0");
+    }
+  }
+}
+
+// A per-face term uses the mean of its three vertex weights (the EnergyContext contract); 1
+// without per-vertex weights.
+double FaceVertexWeight(const EnergyContext& context, const FaceIndices& faces, int f) {
+  if (!context.vertex_weights) return 1.0;
+  const Eigen::VectorXd& weights = *context.vertex_weights;
+  return (weights[faces(f, 0)] + weights[faces(f, 1)] + weights[faces(f, 2)]) / 3.0;
+}
+
 class ArealEnergy final : public EnergyBlock {
  public:
   explicit ArealEnergy(double weight) : weight_(weight) {}
@@ -36,13 +62,17 @@ class ArealEnergy final : public EnergyBlock {
       throw Error(kId, "the reference mesh has no area (total face area " +
                            std::to_string(total_area) + ")");
     }
+    CheckVertexWeights(context, reference.num_vertices());
     if (weight_ == 0) return 0;  // a zero weight contributes nothing; skip the blocks entirely
     const FaceIndices faces = reference.faces();
     int added = 0;
     for (int f = 0; f < faces.rows(); ++f) {
       // A face of zero reference area has weight A_f / A_M = 0 in (3.10) and no defined ratio.
       if (!(areas[f] > 0)) continue;
-      const double scale = std::sqrt(weight_ * areas[f] / total_area);
+      const double face_weight =
+          weight_ * FaceVertexWeight(context, faces, f) * areas[f] / total_area;
+      if (face_weight == 0) continue;  // all three vertex weights 0: no energy on this face
+      const double scale = std::sqrt(face_weight);
       problem->AddResidualBlock(new ArealCost(areas[f], scale), nullptr,
                                 context.positions + 3 * faces(f, 0),
                                 context.positions + 3 * faces(f, 1),
@@ -64,8 +94,9 @@ void Register(PluginRegistrar& registrar) {
       "Area preservation (thesis eqs. 3.8 and 3.10): k / A_M * sum_f A_f (A_f/A'_f + A'_f/A_f), "
       "A_f and A_M from the reference mesh. Each face adds the residual "
       "sqrt(k A_f / A_M) (sqrt(A'_f/A_f) - sqrt(A_f/A'_f)), whose square is its share of the "
-      "energy minus the minimum 2k; zero at the rest shape. Scale invariant; a step that "
-      "collapses a triangle (A' -> 0) is rejected.";
+      "energy minus the minimum 2k; zero at the rest shape. Per-vertex weights, if given, scale "
+      "each face by the mean of its vertices' weights. Scale invariant; a step that collapses a "
+      "triangle (A' -> 0) is rejected.";
   ParameterSpec weight;
   weight.name = "weight";
   weight.type = ParameterType::kDouble;

@@ -13,7 +13,8 @@ bool MakeDeformedTriangle(double const* const* parameters, double reference_area
                           DeformedTriangle* triangle) {
   DeformedTriangle& t = *triangle;
   for (int i = 0; i < 3; ++i) t.vertices[i] = Eigen::Map<const Eigen::Vector3d>(parameters[i]);
-  const Eigen::Vector3d cross = (t.vertices[1] - t.vertices[0]).cross(t.vertices[2] - t.vertices[0]);
+  const Eigen::Vector3d cross =
+      (t.vertices[1] - t.vertices[0]).cross(t.vertices[2] - t.vertices[0]);
   const double norm = cross.norm();
   t.area = 0.5 * norm;
   // The negated comparison also rejects NaN positions.

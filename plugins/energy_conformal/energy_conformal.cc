@@ -5,7 +5,8 @@
 // with E_conf_f in one of three forms: the incircle virtual subdivision (3.21, the default: six
 // positive terms per face, fast Gauss-Newton convergence), the cotangent form (3.9) and the angle
 // form (3.11). (3.21) and (3.9) are the same MIPS energy, 2 at the rest shape; (3.11) is a
-// different energy, 0 at the rest shape. Scale invariant (3.3.3): the weights A_f / A_M sum to
+// different energy, 0 at the rest shape. Optional per-vertex weights multiply each face's term
+// by the mean of its three vertex weights. Scale invariant (3.3.3): the weights A_f / A_M sum to
 // 1 and each E_conf_f is invariant under similarities of the reference or the deformed face.
 #include <ceres/problem.h>
 
@@ -38,6 +39,31 @@ Form ParseForm(const std::string& name) {
                        "' (expected incircle, cotangent or angle)");
 }
 
+// The optional per-vertex weights (adaptive weights) must be #V finite values >= 0. Checked
+// before any residual is added, so a bad input leaves the problem untouched.
+void CheckVertexWeights(const EnergyContext& context, int num_vertices) {
+  if (!context.vertex_weights) return;
+  const Eigen::VectorXd& weights = *context.vertex_weights;
+  if (weights.size() != num_vertices) {
+    throw Error(kId, std::to_string(weights.size()) + " per-vertex weights for " +
+                         std::to_string(num_vertices) + " vertices");
+  }
+  for (int v = 0; v < num_vertices; ++v) {
+    if (!(weights[v] >= 0) || !std::isfinite(weights[v])) {
+      throw Error(kId, "per-vertex weight " + std::to_string(weights[v]) + " of vertex " +
+                           std::to_string(v) + " is not a finite value >= 0");
+    }
+  }
+}
+
+// A per-face term uses the mean of its three vertex weights (the EnergyContext contract); 1
+// without per-vertex weights.
+double FaceVertexWeight(const EnergyContext& context, const FaceIndices& faces, int f) {
+  if (!context.vertex_weights) return 1.0;
+  const Eigen::VectorXd& weights = *context.vertex_weights;
+  return (weights[faces(f, 0)] + weights[faces(f, 1)] + weights[faces(f, 2)]) / 3.0;
+}
+
 class ConformalEnergy final : public EnergyBlock {
  public:
   ConformalEnergy(Form form, double weight) : form_(form), weight_(weight) {}
@@ -53,6 +79,7 @@ class ConformalEnergy final : public EnergyBlock {
       throw Error(kId, "the reference mesh has no area (total face area " +
                            std::to_string(total_area) + ")");
     }
+    CheckVertexWeights(context, reference.num_vertices());
     if (weight_ == 0) return 0;  // a zero weight contributes nothing; skip the blocks entirely
     const Positions rest = reference.positions();
     const FaceIndices faces = reference.faces();
@@ -60,11 +87,13 @@ class ConformalEnergy final : public EnergyBlock {
     for (int f = 0; f < faces.rows(); ++f) {
       // A degenerate reference face has weight A_f / A_M = 0 and no defined angles.
       if (!(areas[f] > 0)) continue;
+      const double vertex_weight = FaceVertexWeight(context, faces, f);
+      if (vertex_weight == 0) continue;  // all three vertex weights 0: no energy on this face
       const ReferenceTriangle triangle = MakeReferenceTriangle(
           rest.row(faces(f, 0)).transpose(), rest.row(faces(f, 1)).transpose(),
           rest.row(faces(f, 2)).transpose());
       if (!(triangle.area > 0)) continue;
-      const double face_weight = weight_ * triangle.area / total_area;
+      const double face_weight = weight_ * vertex_weight * triangle.area / total_area;
       ceres::CostFunction* cost = nullptr;
       switch (form_) {
         case Form::kIncircle: cost = new IncircleCost(triangle, face_weight); break;
@@ -93,7 +122,8 @@ void Register(PluginRegistrar& registrar) {
       "eq. 3.10. form = incircle (default): the virtual subdivision of eq. 3.21, six vector "
       "residuals per face whose squares sum to the MIPS energy (2 at the rest shape); "
       "cotangent: eq. 3.9, the same energy as one residual per face (slow for Gauss-Newton); "
-      "angle: eq. 3.11, sum of squared inner-angle changes (0 at the rest shape). Scale "
+      "angle: eq. 3.11, sum of squared inner-angle changes (0 at the rest shape). Per-vertex "
+      "weights, if given, scale each face by the mean of its vertices' weights. Scale "
       "invariant; a step that collapses a triangle is rejected.";
   ParameterSpec form;
   form.name = "form";

@@ -15,5 +15,6 @@ add_dependencies(energy_areal_test energy_areal)
 formwork_add_gtest(energy_conformal_test SOURCES energy_conformal_test.cc
                    ${PROJECT_SOURCE_DIR}/plugins/energy_conformal/reference_triangle.cc
                    LIBRARIES formwork_energy_test_support)
-target_include_directories(energy_conformal_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins/energy_conformal)
+target_include_directories(energy_conformal_test PRIVATE
+                           ${PROJECT_SOURCE_DIR}/plugins/energy_conformal)
 add_dependencies(energy_conformal_test energy_conformal)

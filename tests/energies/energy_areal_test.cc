@@ -22,14 +22,18 @@ namespace {
 
 using testing::EvaluateEnergy;
 
-const EnergyBlockDescriptor& Areal() { return testing::LoadEnergyBlock("energy_areal", "energy.areal"); }
+const EnergyBlockDescriptor& Areal() {
+  return testing::LoadEnergyBlock("energy_areal", "energy.areal");
+}
 
 std::unique_ptr<EnergyBlock> MakeAreal(double weight) {
   return testing::MakeEnergyBlock(Areal(), {{"weight", weight}});
 }
 
 // E_areal_M of (3.10), computed here from the triangles independently of the plugin and of
-// geometry.cc: 1 / A_M sum_f A_f (A_f / A'_f + A'_f / A_f).
+// geometry.cc: 1 / A_M sum_f A_f (A_f / A'_f + A'_f / A_f). With per-vertex weights, face f's
+// term is multiplied by the mean weight of its vertices, and the result is the weighted sum of
+// E_areal_f - 2 (what the residuals add up to).
 double Equation310(const Mesh& reference, const Positions& deformed) {
   const Positions p = reference.positions();
   const FaceIndices f = reference.faces();
@@ -42,6 +46,25 @@ double Equation310(const Mesh& reference, const Positions& deformed) {
     const double deformed_area = 0.5 * (b2 - a2).cross(c2 - a2).norm();
     total_area += area;
     weighted_sum += area * (area / deformed_area + deformed_area / area);
+  }
+  return weighted_sum / total_area;
+}
+
+double WeightedExcess310(const Mesh& reference, const Positions& deformed,
+                         const Eigen::VectorXd& vertex_weights) {
+  const Positions p = reference.positions();
+  const FaceIndices f = reference.faces();
+  double total_area = 0, weighted_sum = 0;
+  for (int i = 0; i < f.rows(); ++i) {
+    const double area = 0.5 * (p.row(f(i, 1)) - p.row(f(i, 0)))
+                                  .cross(p.row(f(i, 2)) - p.row(f(i, 0))).norm();
+    const double deformed_area = 0.5 * (deformed.row(f(i, 1)) - deformed.row(f(i, 0)))
+                                           .cross(deformed.row(f(i, 2)) - deformed.row(f(i, 0)))
+                                           .norm();
+    const double mean_weight =
+        (vertex_weights[f(i, 0)] + vertex_weights[f(i, 1)] + vertex_weights[f(i, 2)]) / 3;
+    total_area += area;
+    weighted_sum += mean_weight * area * (area / deformed_area + deformed_area / area - 2);
   }
   return weighted_sum / total_area;
 }
@@ -63,7 +86,8 @@ TEST(EnergyAreal, DescriptorDeclaresWeight) {
 }
 
 TEST(EnergyAreal, AnalyticJacobianMatchesFiniteDifferences) {
-  const Mesh meshes[] = {testing::PerturbedIcosphere(2, 0.03, 11), testing::PerturbedTorus(0.03, 12)};
+  const Mesh meshes[] = {testing::PerturbedIcosphere(2, 0.03, 11),
+                         testing::PerturbedTorus(0.03, 12)};
   const char* names[] = {"icosphere", "torus"};
   for (int m = 0; m < 2; ++m) {
     for (unsigned seed : {1u, 2u}) {
@@ -106,7 +130,8 @@ TEST(EnergyAreal, MatchesEquation310) {
     const testing::EnergyEvaluation result = EvaluateEnergy(*MakeAreal(weight), mesh, deformed);
     ASSERT_TRUE(result.ok);
     const double expected = weight * (Equation310(mesh, deformed) - 2.0);
-    std::cout << "energy.areal random deformation (seed " << seed << "): sum r^2 = " << result.energy
+    std::cout << "energy.areal random deformation (seed " << seed
+              << "): sum r^2 = " << result.energy
               << ", k (E_areal_M - 2) from (3.10) = " << expected << "\n";
     EXPECT_GT(expected, 1e-3);
     EXPECT_NEAR(result.energy, expected, 1e-10 * expected);
@@ -189,15 +214,60 @@ TEST(EnergyAreal, CollapsedTriangleIsRejected) {
   EXPECT_FALSE(EvaluateEnergy(*MakeAreal(1.0), grid, broken).ok);
 }
 
+TEST(EnergyAreal, PerVertexWeightsScaleFacesByTheirMean) {
+  const Mesh mesh = testing::PerturbedTorus(0.03, 41);
+  const Positions deformed = testing::RandomDeformation(mesh, 0.03, 42);
+  auto block = MakeAreal(0.5);
+  const double unweighted = EvaluateEnergy(*block, mesh, deformed).energy;
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(mesh.num_vertices());
+  EXPECT_NEAR(EvaluateEnergy(*block, mesh, deformed, &ones).energy, unweighted, 1e-12 * unweighted);
+  // Weights 0 on the lower half of the torus (z < 0), random in [0, 3] elsewhere.
+  Eigen::VectorXd weights =
+      testing::RandomDisplacement(mesh.num_vertices(), 1.5, 43).col(0).array() + 1.5;
+  int zero_faces = 0;
+  const Positions rest = mesh.positions();
+  const FaceIndices faces = mesh.faces();
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (rest(v, 2) < 0) weights[v] = 0;
+  }
+  for (int f = 0; f < faces.rows(); ++f) {
+    if (weights[faces(f, 0)] + weights[faces(f, 1)] + weights[faces(f, 2)] == 0) ++zero_faces;
+  }
+  const testing::EnergyEvaluation weighted = EvaluateEnergy(*block, mesh, deformed, &weights);
+  const double expected = 0.5 * WeightedExcess310(mesh, deformed, weights);
+  std::cout << "energy.areal with per-vertex weights: " << weighted.energy << " (expected "
+            << expected << "), " << weighted.blocks << " blocks, " << zero_faces
+            << " faces of weight 0 skipped\n";
+  ASSERT_GT(zero_faces, 0);
+  EXPECT_EQ(weighted.blocks, mesh.num_faces() - zero_faces);
+  EXPECT_NEAR(weighted.energy, expected, 1e-10 * expected);
+  // Bad weights are errors, raised before any residual is added.
+  Positions positions = deformed;
+  const Eigen::VectorXd short_weights = Eigen::VectorXd::Ones(3);
+  const Eigen::VectorXd negative = [&ones] {
+    Eigen::VectorXd w = ones;
+    w[5] = -1;
+    return w;
+  }();
+  for (const Eigen::VectorXd* bad : {&short_weights, &negative}) {
+    ceres::Problem problem;
+    EnergyContext context = testing::MakeContext(&mesh, positions.data());
+    context.vertex_weights = bad;
+    EXPECT_THROW(block->AddResiduals(context, &problem), Error);
+    EXPECT_EQ(problem.NumResidualBlocks(), 0);
+  }
+}
+
 TEST(EnergyAreal, ZeroWeightAndIncompleteContext) {
   const Mesh grid = MakePlaneGrid(1.0, 1.0, 2, 2);
   EXPECT_EQ(EvaluateEnergy(*MakeAreal(0.0), grid, grid.positions()).blocks, 0);
   Positions positions = grid.positions();
   ceres::Problem problem;
   auto block = MakeAreal(1.0);
-  EXPECT_THROW(block->AddResiduals(EnergyContext{nullptr, positions.data(), nullptr}, &problem), Error);
-  EXPECT_THROW(block->AddResiduals(EnergyContext{&grid, nullptr, nullptr}, &problem), Error);
-  EXPECT_THROW(block->AddResiduals(EnergyContext{&grid, positions.data(), nullptr}, nullptr), Error);
+  EXPECT_THROW(block->AddResiduals(testing::MakeContext(nullptr, positions.data()), &problem),
+               Error);
+  EXPECT_THROW(block->AddResiduals(testing::MakeContext(&grid, nullptr), &problem), Error);
+  EXPECT_THROW(block->AddResiduals(testing::MakeContext(&grid, positions.data()), nullptr), Error);
   EXPECT_EQ(problem.NumResidualBlocks(), 0);
 }
 

@@ -46,7 +46,8 @@ double Energy(const std::string& form, double weight, const Mesh& reference,
 }
 
 // Independent references, computed here from the triangles: the MIPS energy of each face's
-// linear map (singular values by SVD) and the angle form (3.11), both area weighted as (3.10).
+// linear map (singular values by SVD) and the angle form (3.11), both area weighted as (3.10),
+// and with per-vertex weights each face also weighted by the mean of its vertices' weights.
 struct Reference {
   double mips = 0;   // 1/A_M sum_f A_f (sigma1/sigma2 + sigma2/sigma1)
   double angle = 0;  // 1/A_M sum_f A_f sum_u (alpha'_u - alpha_u)^2
@@ -62,7 +63,8 @@ Eigen::Vector3d Angles(const Eigen::Vector3d p[3]) {
   return angles;
 }
 
-Reference ReferenceEnergies(const Mesh& mesh, const Positions& deformed) {
+Reference ReferenceEnergies(const Mesh& mesh, const Positions& deformed,
+                            const Eigen::VectorXd* vertex_weights = nullptr) {
   const Positions rest = mesh.positions();
   const FaceIndices faces = mesh.faces();
   double total_area = 0;
@@ -82,11 +84,16 @@ Reference ReferenceEnergies(const Mesh& mesh, const Positions& deformed) {
     Eigen::Matrix<double, 3, 2> deformed_edges;
     deformed_edges << q[1] - q[0], q[2] - q[0];
     const Eigen::Matrix<double, 3, 2> map = deformed_edges * rest_edges.inverse();
-    const Eigen::Vector2d sigma = Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(map).singularValues();
+    const Eigen::Vector2d sigma =
+        Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(map).singularValues();
     const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
     total_area += area;
-    sums.mips += area * (sigma[0] / sigma[1] + sigma[1] / sigma[0]);
-    sums.angle += area * (Angles(q) - Angles(p)).squaredNorm();
+    const double weight = vertex_weights ? ((*vertex_weights)[faces(f, 0)] +
+                                            (*vertex_weights)[faces(f, 1)] +
+                                            (*vertex_weights)[faces(f, 2)]) / 3
+                                         : 1.0;
+    sums.mips += weight * area * (sigma[0] / sigma[1] + sigma[1] / sigma[0]);
+    sums.angle += weight * area * (Angles(q) - Angles(p)).squaredNorm();
   }
   sums.mips /= total_area;
   sums.angle /= total_area;
@@ -146,7 +153,8 @@ TEST(EnergyConformal, IncircleConstructionOfFigure310) {
 }
 
 TEST(EnergyConformal, AnalyticJacobiansMatchFiniteDifferences) {
-  const Mesh meshes[] = {testing::PerturbedIcosphere(2, 0.03, 41), testing::PerturbedTorus(0.03, 42)};
+  const Mesh meshes[] = {testing::PerturbedIcosphere(2, 0.03, 41),
+                         testing::PerturbedTorus(0.03, 42)};
   const char* names[] = {"icosphere", "torus"};
   for (const char* form : kForms) {
     for (int m = 0; m < 2; ++m) {
@@ -170,7 +178,8 @@ TEST(EnergyConformal, AnalyticJacobiansMatchFiniteDifferences) {
 
 TEST(EnergyConformal, MinimumAtTheRestShape) {
   // The face weights k A_f / A_M sum to k, and (3.21) = (3.9) = 2 per face at the identity.
-  const Mesh meshes[] = {testing::PerturbedIcosphere(2, 0.03, 51), testing::PerturbedTorus(0.03, 52)};
+  const Mesh meshes[] = {testing::PerturbedIcosphere(2, 0.03, 51),
+                         testing::PerturbedTorus(0.03, 52)};
   for (const Mesh& mesh : meshes) {
     for (double weight : {1.0, 0.3}) {
       const double incircle = Energy("incircle", weight, mesh, mesh.positions());
@@ -191,7 +200,8 @@ TEST(EnergyConformal, MinimumAtTheRestShape) {
 }
 
 TEST(EnergyConformal, IncircleAndCotangentFormsEqualTheMipsEnergy) {
-  const Mesh meshes[] = {testing::PerturbedIcosphere(2, 0.03, 61), testing::PerturbedTorus(0.03, 62)};
+  const Mesh meshes[] = {testing::PerturbedIcosphere(2, 0.03, 61),
+                         testing::PerturbedTorus(0.03, 62)};
   for (const Mesh& mesh : meshes) {
     for (unsigned seed : {3u, 4u, 5u}) {
       const Positions deformed = testing::RandomDeformation(mesh, 0.03, seed);
@@ -315,6 +325,38 @@ TEST(EnergyConformal, CollapsedTriangleIsRejected) {
   EXPECT_NEAR(Energy("cotangent", 1.0, grid, almost), near_collapse, 1e-9 * near_collapse);
 }
 
+TEST(EnergyConformal, PerVertexWeightsScaleFacesByTheirMean) {
+  const Mesh mesh = testing::PerturbedIcosphere(2, 0.03, 111);
+  const Positions deformed = testing::RandomDeformation(mesh, 0.03, 112);
+  // 0 on the southern half (z < 0), random in [0, 3] elsewhere.
+  Eigen::VectorXd weights =
+      testing::RandomDisplacement(mesh.num_vertices(), 1.5, 113).col(0).array() + 1.5;
+  const Positions rest = mesh.positions();
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (rest(v, 2) < 0) weights[v] = 0;
+  }
+  const Reference expected = ReferenceEnergies(mesh, deformed, &weights);
+  const double expected_by_form[] = {expected.mips, expected.mips, expected.angle};
+  for (int i = 0; i < 3; ++i) {
+    auto block = MakeConformal(kForms[i], 0.7);
+    const testing::EnergyEvaluation result = EvaluateEnergy(*block, mesh, deformed, &weights);
+    std::cout << "energy.conformal " << kForms[i] << " with per-vertex weights: " << result.energy
+              << " (expected " << 0.7 * expected_by_form[i] << "), " << result.blocks << " of "
+              << mesh.num_faces() << " faces\n";
+    ASSERT_TRUE(result.ok);
+    EXPECT_LT(result.blocks, mesh.num_faces()) << "faces of weight 0 add no residual";
+    EXPECT_NEAR(result.energy, 0.7 * expected_by_form[i], 1e-9 * result.energy) << kForms[i];
+    Positions positions = deformed;
+    Eigen::VectorXd bad = weights;
+    bad[7] = std::numeric_limits<double>::quiet_NaN();
+    ceres::Problem problem;
+    EnergyContext context = testing::MakeContext(&mesh, positions.data());
+    context.vertex_weights = &bad;
+    EXPECT_THROW(block->AddResiduals(context, &problem), Error);
+    EXPECT_EQ(problem.NumResidualBlocks(), 0);
+  }
+}
+
 TEST(EnergyConformal, ZeroWeightAndIncompleteContext) {
   const Mesh grid = MakePlaneGrid(1.0, 1.0, 2, 2);
   Positions positions = grid.positions();
@@ -322,9 +364,9 @@ TEST(EnergyConformal, ZeroWeightAndIncompleteContext) {
     EXPECT_EQ(EvaluateEnergy(*MakeConformal(form, 0.0), grid, positions).blocks, 0) << form;
     ceres::Problem problem;
     auto block = MakeConformal(form, 1.0);
-    EXPECT_THROW(block->AddResiduals(EnergyContext{nullptr, positions.data(), nullptr}, &problem),
+    EXPECT_THROW(block->AddResiduals(testing::MakeContext(nullptr, positions.data()), &problem),
                  Error);
-    EXPECT_THROW(block->AddResiduals(EnergyContext{&grid, nullptr, nullptr}, &problem), Error);
+    EXPECT_THROW(block->AddResiduals(testing::MakeContext(&grid, nullptr), &problem), Error);
     EXPECT_EQ(problem.NumResidualBlocks(), 0);
   }
 }

@@ -95,12 +95,18 @@ Mesh Scaled(const Mesh& mesh, double scale) {
   return scaled;
 }
 
-EnergyEvaluation EvaluateEnergy(const EnergyBlock& block, const Mesh& reference,
-                                Positions deformed) {
-  ceres::Problem problem;
+EnergyContext MakeContext(const Mesh* reference, double* positions) {
   EnergyContext context;
-  context.reference = &reference;
-  context.positions = deformed.data();
+  context.reference = reference;
+  context.positions = positions;
+  return context;
+}
+
+EnergyEvaluation EvaluateEnergy(const EnergyBlock& block, const Mesh& reference,
+                                Positions deformed, const Eigen::VectorXd* vertex_weights) {
+  ceres::Problem problem;
+  EnergyContext context = MakeContext(&reference, deformed.data());
+  context.vertex_weights = vertex_weights;
   EnergyEvaluation result;
   result.blocks = block.AddResiduals(context, &problem);
   EXPECT_EQ(result.blocks, problem.NumResidualBlocks());
@@ -117,9 +123,7 @@ EnergyEvaluation EvaluateEnergy(const EnergyBlock& block, const Mesh& reference,
 JacobianCheck CheckJacobians(const EnergyBlock& block, const Mesh& reference, Positions deformed,
                              double relative_precision) {
   ceres::Problem problem;
-  EnergyContext context;
-  context.reference = &reference;
-  context.positions = deformed.data();
+  const EnergyContext context = MakeContext(&reference, deformed.data());
   block.AddResiduals(context, &problem);
   std::vector<ceres::ResidualBlockId> residual_blocks;
   problem.GetResidualBlocks(&residual_blocks);

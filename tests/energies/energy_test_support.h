@@ -47,9 +47,14 @@ struct EnergyEvaluation {
   double energy = 0;   ///< sum of squared residuals (twice Ceres' cost)
   int blocks = 0;      ///< residual blocks the energy block added
 };
-/// Adds `block`'s residuals for `deformed` to a fresh problem and evaluates it.
+/// Adds `block`'s residuals for `deformed` (and the optional `#V` per-vertex weights) to a fresh
+/// problem and evaluates it.
 EnergyEvaluation EvaluateEnergy(const EnergyBlock& block, const Mesh& reference,
-                                Positions deformed);
+                                Positions deformed,
+                                const Eigen::VectorXd* vertex_weights = nullptr);
+
+/// An EnergyContext with only the reference and the positions set.
+EnergyContext MakeContext(const Mesh* reference, double* positions);
 
 struct JacobianCheck {
   int blocks = 0;                   ///< residual blocks probed
