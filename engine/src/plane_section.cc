@@ -49,7 +49,8 @@ double PointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 SurfacePath PlaneSection(const Mesh& mesh, const Eigen::Vector3d& point,
                          const Eigen::Vector3d& normal) {
   if (!point.allFinite() || !normal.allFinite() || normal.squaredNorm() == 0) {
-    throw Error(kWhere, fmt::format("need a finite point and a non-zero finite normal, got {} and {}",
+    throw Error(kWhere, fmt::format("need a finite point and a non-zero finite normal, got {} "
+                                    "and {}",
                                     Format(point), Format(normal)));
   }
   const TriMesh& om = mesh.om();
@@ -89,9 +90,11 @@ SurfacePath PlaneSection(const Mesh& mesh, const Eigen::Vector3d& point,
     int k = 0;
     for (const auto vh : om.fv_range(om.face_handle(h))) {
       const int v = vh.idx();
-      result.point.barycentric[k++] = v == negative_vertex ? 1.0 - t : (v == positive_vertex ? t : 0.0);
+      result.point.barycentric[k++] =
+          v == negative_vertex ? 1.0 - t : (v == positive_vertex ? t : 0.0);
     }
-    result.key = s_pos == 0.0 ? -1LL - positive_vertex : static_cast<long long>(om.edge_handle(h).idx());
+    result.key = s_pos == 0.0 ? -1LL - positive_vertex
+                              : static_cast<long long>(om.edge_handle(h).idx());
     return result;
   };
   auto exit_of = [&](TriMesh::HalfedgeHandle entry) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -20,10 +21,8 @@ std::string Format(const Eigen::Vector3d& v) {
   return fmt::format("[{:g}, {:g}, {:g}]", v.x(), v.y(), v.z());
 }
 
-bool AllFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
-
 void RequireBox(const char* where, const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
-  if (!AllFinite(min) || !AllFinite(max)) {
+  if (!min.allFinite() || !max.allFinite()) {
     throw Error(where, fmt::format("box corners must be finite, got {} and {}", Format(min),
                                    Format(max)));
   }
@@ -34,14 +33,16 @@ void RequireBox(const char* where, const Eigen::Vector3d& min, const Eigen::Vect
 }
 
 void RequireSphere(const char* where, const Eigen::Vector3d& center, double radius) {
-  if (!AllFinite(center) || !std::isfinite(radius) || radius <= 0) {
+  if (!center.allFinite() || !std::isfinite(radius) || radius <= 0) {
     throw Error(where, fmt::format("need a finite center and a positive finite radius, got {} "
                                    "and {}",
                                    Format(center), radius));
   }
 }
 
-std::vector<int> VerticesWhere(const Mesh& mesh, const std::function<bool(const Eigen::Vector3d&)>& inside) {
+using Predicate = std::function<bool(const Eigen::Vector3d&)>;
+
+std::vector<int> VerticesWhere(const Mesh& mesh, const Predicate& inside) {
   std::vector<int> result;
   const TriMesh& om = mesh.om();
   for (const auto vh : om.vertices()) {
@@ -52,7 +53,7 @@ std::vector<int> VerticesWhere(const Mesh& mesh, const std::function<bool(const 
 }
 
 // A face is inside a region when all three of its vertices are.
-std::vector<int> FacesWhere(const Mesh& mesh, const std::function<bool(const Eigen::Vector3d&)>& inside) {
+std::vector<int> FacesWhere(const Mesh& mesh, const Predicate& inside) {
   const TriMesh& om = mesh.om();
   std::vector<char> vertex_inside(om.n_vertices());
   for (const auto vh : om.vertices()) {
@@ -100,11 +101,13 @@ std::vector<int> SelectVerticesInBox(const Mesh& mesh, const Eigen::Vector3d& mi
 std::vector<int> SelectVerticesBelowPlane(const Mesh& mesh, const Eigen::Vector3d& point,
                                           const Eigen::Vector3d& normal) {
   const char* where = "selector below_plane";
-  if (!AllFinite(point) || !AllFinite(normal) || normal.squaredNorm() == 0) {
-    throw Error(where, fmt::format("need a finite point and a non-zero finite normal, got {} and {}",
+  if (!point.allFinite() || !normal.allFinite() || normal.squaredNorm() == 0) {
+    throw Error(where, fmt::format("need a finite point and a non-zero finite normal, got {} "
+                                   "and {}",
                                    Format(point), Format(normal)));
   }
-  auto result = VerticesWhere(mesh, [&](const Eigen::Vector3d& p) { return (p - point).dot(normal) < 0; });
+  auto result = VerticesWhere(
+      mesh, [&](const Eigen::Vector3d& p) { return (p - point).dot(normal) < 0; });
   if (result.empty()) {
     throw Error(where, fmt::format("no vertex below the plane through {} with normal {}",
                                    Format(point), Format(normal)));
@@ -117,8 +120,8 @@ std::vector<int> SelectVerticesInSphere(const Mesh& mesh, const Eigen::Vector3d&
   const char* where = "selector sphere";
   RequireSphere(where, center, radius);
   const double r2 = radius * radius;
-  auto result =
-      VerticesWhere(mesh, [&](const Eigen::Vector3d& p) { return (p - center).squaredNorm() <= r2; });
+  auto result = VerticesWhere(
+      mesh, [&](const Eigen::Vector3d& p) { return (p - center).squaredNorm() <= r2; });
   if (result.empty()) {
     throw Error(where, fmt::format("no vertex within {:g} of {}", radius, Format(center)));
   }

@@ -23,7 +23,8 @@ class Bunny : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const std::string path = std::string(FORMWORK_TEST_MESH_DIR) + "/bunny00.off";
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " (install libcgal-demo: scripts/setup.sh)";
+    ASSERT_TRUE(std::filesystem::exists(path))
+        << path << " (install libcgal-demo: scripts/setup.sh)";
     mesh_ = new Mesh(ReadMesh(path));
   }
   static void TearDownTestSuite() { delete mesh_; }
@@ -91,7 +92,8 @@ TEST_F(Bunny, LoopCutsAPatch) {
     if (picks[3] < 0 || p(v, 2) > p(picks[3], 2)) picks[3] = v;
   }
   const auto start = std::chrono::steady_clock::now();
-  const SurfacePath loop = ShortestSurfacePath(bunny, {picks[0], picks[1], picks[2], picks[3]}, true);
+  const SurfacePath loop =
+      ShortestSurfacePath(bunny, {picks[0], picks[1], picks[2], picks[3]}, true);
   Eigen::Index top, bottom;
   p.col(1).maxCoeff(&top);
   p.col(1).minCoeff(&bottom);

@@ -69,15 +69,16 @@ TEST(SelectFacesInsidePath, Errors) {
                         "seed face 320 out of range");
   EXPECT_SELECTOR_ERROR(SelectFacesInsidePath(sphere, loop, -1), where, "seed face -1");
   // An open path on a closed surface separates nothing.
-  EXPECT_SELECTOR_ERROR(SelectFacesInsidePath(sphere, ShortestSurfacePath(sphere, {0, 3}, false), 0),
-                        where, "does not separate");
+  const SurfacePath open = ShortestSurfacePath(sphere, {0, 3}, false);
+  EXPECT_SELECTOR_ERROR(SelectFacesInsidePath(sphere, open, 0), where, "does not separate");
   SurfacePath jump;
   jump.points = {MeshPointAtVertex(sphere, 0), MeshPointAtVertex(sphere, 3)};
   EXPECT_SELECTOR_ERROR(SelectFacesInsidePath(sphere, jump, 0), where,
                         "vertices 0 and 3 are not joined by a mesh edge");
   const Mesh cylinder = MakeCylinder(1.0, 2.0, 4, 16);
-  EXPECT_SELECTOR_ERROR(SelectFacesInsidePath(cylinder, PlaneSection(cylinder, {0, 0, 0.7}, {0, 0, 1}), 0),
-                        where, "boundary point 0 is not at a vertex");
+  const SurfacePath section = PlaneSection(cylinder, {0, 0, 0.7}, {0, 0, 1});
+  EXPECT_SELECTOR_ERROR(SelectFacesInsidePath(cylinder, section, 0), where,
+                        "boundary point 0 is not at a vertex");
   SurfacePath single;
   single.points = {MeshPointAtVertex(sphere, 5)};
   single.closed = true;

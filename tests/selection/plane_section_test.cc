@@ -34,7 +34,8 @@ double ShoelaceXY(const Mesh& mesh, const SurfacePath& path) {
   double twice = 0;
   const size_t n = path.points.size();
   for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d a = path.points[i].Position(mesh), b = path.points[(i + 1) % n].Position(mesh);
+    const Eigen::Vector3d a = path.points[i].Position(mesh);
+    const Eigen::Vector3d b = path.points[(i + 1) % n].Position(mesh);
     twice += a.x() * b.y() - b.x() * a.y();
   }
   return twice / 2;
@@ -131,7 +132,9 @@ TEST(PlaneSection, TorusBetweenVertices) {
   ExpectOnPlaneAndEdges(torus, outer, {2.5, 0, 0}, normal);
   EXPECT_TRUE(inner.closed && outer.closed);
   for (const MeshPoint& p : inner.points) EXPECT_LT(p.Position(torus).head<2>().norm(), 1.6);
-  for (const MeshPoint& p : outer.points) EXPECT_NEAR(p.Position(torus).head<2>().norm(), 2.5, 1e-12);
+  for (const MeshPoint& p : outer.points) {
+    EXPECT_NEAR(p.Position(torus).head<2>().norm(), 2.5, 1e-12);
+  }
 }
 
 TEST(PlaneSection, GridThroughAColumnOfVertices) {

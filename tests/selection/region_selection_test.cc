@@ -91,7 +91,8 @@ TEST(SelectFaces, BoxAndSphereOnGrid) {
   // Cells (2..4, 2) lie inside the box of vertices i in 2..5, j in 2..3.
   EXPECT_EQ(SelectFacesInBox(grid, {0.15, 0.15, -1}, {0.55, 0.35, 1}), (V{44, 45, 64, 65, 84, 85}));
   // The 2 x 2 cells (4..5, 4..5) inside the 3 x 3 vertex block.
-  EXPECT_EQ(SelectFacesInSphere(grid, {0.5, 0.5, 0}, 0.15), (V{88, 89, 90, 91, 108, 109, 110, 111}));
+  EXPECT_EQ(SelectFacesInSphere(grid, {0.5, 0.5, 0}, 0.15),
+            (V{88, 89, 90, 91, 108, 109, 110, 111}));
 }
 
 TEST(SelectByList, SortsRemovesDuplicatesAndChecksRange) {

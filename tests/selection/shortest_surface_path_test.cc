@@ -37,7 +37,8 @@ TEST(ShortestSurfacePath, GridOctileOptimum) {
       const int target = i * (n + 1) + j;
       if (target == start) continue;
       const int a = std::abs(i - i0), b = std::abs(j - j0);
-      const double optimum = h * (std::max(a, b) - std::min(a, b) + std::sqrt(2.0) * std::min(a, b));
+      const double optimum =
+          h * (std::max(a, b) - std::min(a, b) + std::sqrt(2.0) * std::min(a, b));
       const SurfacePath path = ShortestSurfacePath(grid, {start, target}, false);
       EXPECT_NEAR(path.Length(grid), optimum, 1e-13) << "to (" << i << ", " << j << ")";
       EXPECT_TRUE(testing::RunsAlongEdges(grid, path));
@@ -51,7 +52,8 @@ TEST(ShortestSurfacePath, MatchesFloydWarshallOnATorus) {
   const Mesh torus = MakeTorus(2.0, 0.7, 9, 6);
   const int n = torus.num_vertices();
   const TriMesh& om = torus.om();
-  std::vector<std::vector<double>> d(n, std::vector<double>(n, std::numeric_limits<double>::infinity()));
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> d(n, std::vector<double>(n, inf));
   for (int v = 0; v < n; ++v) d[v][v] = 0;
   for (const auto eh : om.edges()) {
     const auto heh = om.halfedge_handle(eh, 0);
@@ -100,7 +102,9 @@ TEST(ShortestSurfacePath, IcosphereAntipodesStayAboveHalfCircumference) {
 TEST(ShortestSurfacePath, MultipleVerticesJoinLegs) {
   const Mesh sphere = MakeIcosphere(1.0, 3);
   const int a = 0, b = 3, c = 9;
-  auto leg = [&](int x, int y) { return ShortestSurfacePath(sphere, {x, y}, false).Length(sphere); };
+  auto leg = [&](int x, int y) {
+    return ShortestSurfacePath(sphere, {x, y}, false).Length(sphere);
+  };
   const SurfacePath open = ShortestSurfacePath(sphere, {a, b, c}, false);
   EXPECT_NEAR(open.Length(sphere), leg(a, b) + leg(b, c), 1e-12);
   EXPECT_TRUE(testing::RunsAlongEdges(sphere, open));
@@ -114,10 +118,13 @@ TEST(ShortestSurfacePath, MultipleVerticesJoinLegs) {
 TEST(ShortestSurfacePath, ClosedPath) {
   const Mesh sphere = MakeIcosphere(1.0, 3);
   const int a = 0, b = 3, c = 9;
-  auto leg = [&](int x, int y) { return ShortestSurfacePath(sphere, {x, y}, false).Length(sphere); };
+  auto leg = [&](int x, int y) {
+    return ShortestSurfacePath(sphere, {x, y}, false).Length(sphere);
+  };
   const SurfacePath loop = ShortestSurfacePath(sphere, {a, b, c}, true);
   EXPECT_TRUE(loop.closed);
-  EXPECT_NE(testing::VertexOf(sphere, loop.points.front()), testing::VertexOf(sphere, loop.points.back()));
+  EXPECT_NE(testing::VertexOf(sphere, loop.points.front()),
+            testing::VertexOf(sphere, loop.points.back()));
   EXPECT_EQ(testing::VertexOf(sphere, loop.points.front()), a);
   EXPECT_EQ(loop.num_segments(), static_cast<int>(loop.points.size()));
   EXPECT_NEAR(loop.Length(sphere), leg(a, b) + leg(b, c) + leg(c, a), 1e-12);

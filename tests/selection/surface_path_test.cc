@@ -16,7 +16,8 @@ TEST(MeshPoint, BarycentricCoordinatesFollowFacesOrder) {
   const Eigen::Vector3d w(0.2, 0.3, 0.5);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const MeshPoint point{f, w};
-    const Eigen::Vector3d expected = w[0] * mesh.point(faces(f, 0)) + w[1] * mesh.point(faces(f, 1)) +
+    const Eigen::Vector3d expected = w[0] * mesh.point(faces(f, 0)) +
+                                     w[1] * mesh.point(faces(f, 1)) +
                                      w[2] * mesh.point(faces(f, 2));
     EXPECT_LT((point.Position(mesh) - expected).norm(), 1e-15) << "face " << f;
   }
@@ -67,7 +68,8 @@ TEST(SurfacePath, Errors) {
   const Mesh grid = MakePlaneGrid(1.0, 1.0, 2, 2);
   EXPECT_SELECTOR_ERROR(MeshPointAtVertex(grid, 9), "MeshPointAtVertex", "vertex 9 out of range");
   EXPECT_SELECTOR_ERROR(MeshPointAtVertex(grid, -1), "MeshPointAtVertex", "vertex -1 out of range");
-  EXPECT_SELECTOR_ERROR((MeshPoint{18, {1, 0, 0}}.Position(grid)), "MeshPoint", "face 18 out of range");
+  EXPECT_SELECTOR_ERROR((MeshPoint{18, {1, 0, 0}}.Position(grid)), "MeshPoint",
+                        "face 18 out of range");
   // A mesh with an unreferenced vertex 3.
   Positions p(4, 3);
   p << 0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 5, 5;
