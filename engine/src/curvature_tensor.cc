@@ -244,7 +244,8 @@ void EvaluateCurvatureTensor(const CurvatureStencil& stencil,
 }
 
 PrincipalCurvatures SelectPrincipalCurvatures(const Eigen::Matrix3d& tensor,
-                                              const Eigen::Vector3d& normal_hint) {
+                                              const Eigen::Vector3d& normal_hint,
+                                              NormalEigenvalueRule rule) {
   PrincipalCurvatures result;
   const double hint_norm = normal_hint.norm();
   const bool has_hint = hint_norm > 0 && std::isfinite(hint_norm);
@@ -268,24 +269,38 @@ PrincipalCurvatures SelectPrincipalCurvatures(const Eigen::Matrix3d& tensor,
   const double scale = lambda.cwiseAbs().maxCoeff();
   const double tolerance = kCurvatureEigenvalueTolerance * scale;
 
-  // Order the indices by magnitude: the thesis discards the eigenvalue closest to zero.
-  int order[3] = {0, 1, 2};
-  std::sort(order, order + 3,
-            [&](int x, int y) { return std::abs(lambda[x]) < std::abs(lambda[y]); });
-  const bool small_pair_equal =
-      std::abs(std::abs(lambda[order[1]]) - std::abs(lambda[order[0]])) <= tolerance;
-  // Eigen pairs (value, vector): the normal one and the two tangent ones.
-  double normal_value = lambda[order[0]];
-  Eigen::Vector3d normal_vector = u.col(order[0]);
-  double small_value = lambda[order[1]];
-  Eigen::Vector3d small_vector = u.col(order[1]);
+  // The normal eigenvalue: the eigenvector most aligned with the region's normal, or (the
+  // thesis's wording) the eigenvalue closest to zero. See NormalEigenvalueRule for why the
+  // first is the default; on smooth, well-sampled surfaces both pick the same one.
+  int normal = 0;
+  const bool aligned = rule == NormalEigenvalueRule::kAlignedWithNormal && has_hint;
+  for (int k = 1; k < 3; ++k) {
+    const bool better = aligned ? std::abs(u.col(k).dot(hint)) > std::abs(u.col(normal).dot(hint))
+                                : std::abs(lambda[k]) < std::abs(lambda[normal]);
+    if (better) normal = k;
+  }
+  int tangent[2] = {(normal + 1) % 3, (normal + 2) % 3};
+  // Cylindric (A.1.2 case 2): a tangent eigenvalue (nearly) equal to the normal one. With the
+  // thesis's rule "nearly equal" compares magnitudes, as the case's wording does.
+  auto gap = [&](int k) {
+    return aligned ? std::abs(lambda[k] - lambda[normal])
+                   : std::abs(std::abs(lambda[k]) - std::abs(lambda[normal]));
+  };
+  if (gap(tangent[1]) < gap(tangent[0])) std::swap(tangent[0], tangent[1]);
+  const bool small_pair_equal = gap(tangent[0]) <= tolerance;
+  // Eigen pairs (value, vector): the normal one, the tangent one paired with it if cylindric
+  // (`small`), and the other tangent one (`distinct`).
+  double normal_value = lambda[normal];
+  Eigen::Vector3d normal_vector = u.col(normal);
+  double small_value = lambda[tangent[0]];
+  Eigen::Vector3d small_vector = u.col(tangent[0]);
   if (small_pair_equal && has_hint) {
-    // Cylindric: the two smallest eigenvalues are (nearly) one double eigenvalue, and the
-    // solver's basis of its eigenspace is arbitrary (on an exact cylinder it returns 45 degree
-    // mixtures of the normal and the circumferential tangent). Rotate the basis within that
-    // plane so that one vector is the hint's projection: the values change by at most the
-    // tolerance (Rayleigh quotients inside the pair), the directions become the right ones.
-    const Eigen::Vector3d a = u.col(order[0]), b = u.col(order[1]);
+    // Cylindric: the pair is (nearly) one double eigenvalue, and the solver's basis of its
+    // eigenspace is arbitrary (on an exact cylinder it returns 45 degree mixtures of the normal
+    // and the circumferential tangent). Rotate the basis within that plane so that one vector
+    // is the hint's projection: the values change by at most the tolerance (Rayleigh quotients
+    // inside the pair), the directions become the right ones.
+    const Eigen::Vector3d a = u.col(normal), b = u.col(tangent[0]);
     const double ha = hint.dot(a), hb = hint.dot(b);
     const double length = std::hypot(ha, hb);
     if (length > 0) {
@@ -295,8 +310,8 @@ PrincipalCurvatures SelectPrincipalCurvatures(const Eigen::Matrix3d& tensor,
       small_value = small_vector.dot(symmetric * small_vector);
     }
   }
-  const double distinct_value = lambda[order[2]];
-  const Eigen::Vector3d distinct_vector = u.col(order[2]);
+  const double distinct_value = lambda[tangent[1]];
+  const Eigen::Vector3d distinct_vector = u.col(tangent[1]);
   const bool distinct_is_first = distinct_value >= small_value;
   result.kappa1 = distinct_is_first ? distinct_value : small_value;
   result.kappa2 = distinct_is_first ? small_value : distinct_value;
@@ -365,7 +380,8 @@ PrincipalCurvatureField EstimatePrincipalCurvatures(const Mesh& mesh,
     pointers.clear();
     for (int g : stencil.vertices) pointers.push_back(positions.data() + 3 * g);
     EvaluateCurvatureTensor(stencil, pointers.data(), false, &value);
-    const PrincipalCurvatures pc = SelectPrincipalCurvatures(value.tensor, value.normal);
+    const PrincipalCurvatures pc =
+        SelectPrincipalCurvatures(value.tensor, value.normal, options.normal_rule);
     field.kappa1[v] = pc.kappa1;
     field.kappa2[v] = pc.kappa2;
     field.direction1.row(v) = pc.direction1.transpose();

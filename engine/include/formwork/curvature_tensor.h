@@ -92,7 +92,7 @@ void EvaluateCurvatureTensor(const CurvatureStencil& stencil,
 /// Where on the surface a tensor sits, which selects the derivative case of A.1.2.
 enum class CurvaturePoint {
   kGeneric,    ///< case 1: three distinct eigenvalues
-  kCylindric,  ///< case 2: the two eigenvalues smallest in magnitude are nearly equal
+  kCylindric,  ///< case 2: a tangent eigenvalue nearly equals the normal one (both ~0)
   kUmbilic,    ///< case 3: kappa1 = kappa2 (spheres, planes)
 };
 
@@ -134,15 +134,32 @@ struct PrincipalCurvatures {
 /// eigenvalues, while a random deformation of any size that matters is far above it.
 constexpr double kCurvatureEigenvalueTolerance = 1e-6;
 
-/// Eigen-decomposes K and picks kappa1 >= kappa2 by discarding the eigenvalue closest to zero
-/// (3.3.1). When the two smallest magnitudes are nearly equal (cylindric), their eigenspace is
+/// Which of the three eigenvalues of K belongs to the normal direction and is discarded.
+enum class NormalEigenvalueRule {
+  /// The eigenvector most aligned with the area-weighted normal of B. On smooth, well-sampled
+  /// surfaces this is the eigenvalue closest to zero (the normal eigenvalue is O(h kappa^2)),
+  /// so the values are the thesis's; where they differ (|kappa2| below the normal eigenvalue:
+  /// near parabolic lines, on coarse or noisy stencils) the closest-to-zero rule is
+  /// discontinuous (kappa2 jumps between the two values when their magnitudes cross, e.g.
+  /// from -0.06 to +0.06), while this rule is continuous, which the energy's derivatives need.
+  /// Default.
+  kAlignedWithNormal,
+  /// The eigenvalue closest to zero, the wording of thesis 3.3.1.
+  kClosestToZero,
+};
+
+/// Eigen-decomposes K and picks kappa1 >= kappa2 from the two eigenvalues left after discarding
+/// the normal one (chosen by `rule`). When a tangent eigenvalue is nearly equal to the normal
+/// one (cylindric; for kClosestToZero, nearly equal in magnitude), their eigenspace is
 /// numerically a plane with an arbitrary basis: the basis is rotated so that the discarded
 /// vector is the projection of `normal_hint` (the area-weighted normal of B) and the values are
-/// the Rayleigh quotients of the rotated vectors, equal to the thesis's values up to
-/// kCurvatureEigenvalueTolerance, with the right directions. A zero hint keeps the solver's
-/// basis. Always finite; K = 0 gives kappa1 = kappa2 = 0, kUmbilic.
-PrincipalCurvatures SelectPrincipalCurvatures(const Eigen::Matrix3d& tensor,
-                                              const Eigen::Vector3d& normal_hint);
+/// the Rayleigh quotients of the rotated vectors, equal to the eigenvalues up to
+/// kCurvatureEigenvalueTolerance, with the right directions. A zero hint falls back to
+/// kClosestToZero and the solver's basis. Always finite; K = 0 gives kappa1 = kappa2 = 0,
+/// kUmbilic.
+PrincipalCurvatures SelectPrincipalCurvatures(
+    const Eigen::Matrix3d& tensor, const Eigen::Vector3d& normal_hint,
+    NormalEigenvalueRule rule = NormalEigenvalueRule::kAlignedWithNormal);
 
 /// d kappa1 and d kappa2 for a tensor derivative dK (A.1.2): case 1 (kGeneric) by eq. (A.4),
 /// d lambda = u^T dK u; case 2 (kCylindric) the non-vanishing curvature by (A.4) and the other
@@ -164,6 +181,8 @@ struct CurvatureOptions {
   /// Radius of the region B in the mesh's length units; 0 = the barycentric region (smallest
   /// scale, the one the preservation energy uses).
   double radius = 0;
+  /// Which eigenvalue is discarded as the normal one.
+  NormalEigenvalueRule normal_rule = NormalEigenvalueRule::kAlignedWithNormal;
 };
 
 /// Principal curvatures of every vertex of a mesh.
