@@ -59,7 +59,11 @@ SurfacePath PlaneSection(const Mesh& mesh, const Eigen::Vector3d& point,
   // (e.g. r sin(pi) = 1e-16 r on a generated torus), then a distance of 0 counts as positive:
   // every vertex has a side, every edge crosses at most once, and the section passes exactly
   // through the vertices on the plane.
-  const double snap = 1e-13 * std::max(1.0, ComputeBoundingBox(mesh).diagonal().norm());
+  // The tolerance scales with the mesh and with how far `point` is (the rounding error of s
+  // grows with |p - point|), so that a scaled mesh gives the same section.
+  const BoundingBox box = ComputeBoundingBox(mesh);
+  const double snap =
+      1e-13 * (box.diagonal().norm() + (point - (box.min + box.max) / 2).norm());
   std::vector<double> distance(om.n_vertices());
   std::vector<char> positive(om.n_vertices());
   for (const auto vh : om.vertices()) {

@@ -208,6 +208,17 @@ TEST(PlaneSection, RandomPlanesThroughVerticesAreCleanClosedCurves) {
   }
 }
 
+TEST(PlaneSection, ScaleInvariant) {
+  // The torus of TorusNearestLoop scaled by 1e-6 and 1e6: the same loops, scaled.
+  for (const double scale : {1e-6, 1.0, 1e6}) {
+    Mesh torus = MakeTorus(2.0, 0.5, 24, 12);
+    torus.SetPositions(torus.positions() * scale);
+    const SurfacePath inner = PlaneSection(torus, Eigen::Vector3d(1.4, 0, 0) * scale, {0, 0, 1});
+    EXPECT_EQ(inner.points.size(), 24u) << scale;
+    EXPECT_NEAR(inner.Length(torus) / scale, 2 * 24 * 1.5 * std::sin(M_PI / 24), 1e-9) << scale;
+  }
+}
+
 TEST(PlaneSection, Errors) {
   const Mesh cylinder = MakeCylinder(1.0, 2.0, 4, 16);
   const std::string where = "selector plane_section";
