@@ -88,6 +88,12 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
                       "finite) at the initial point");
       }
     }
+    if (gradient.size() != static_cast<size_t>(free.tangent_size()) ||
+        jacobian.num_cols != free.tangent_size()) {
+      return finish(false, "failed: Ceres returned a gradient of " +
+                               std::to_string(gradient.size()) + " entries for " +
+                               std::to_string(free.tangent_size()) + " free coordinates");
+    }
     summary.initial_cost = energy;
     initial.iteration = 0;
     initial.cost = energy;

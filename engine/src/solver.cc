@@ -4,6 +4,7 @@
 #include "formwork/solver.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <unordered_set>
@@ -172,11 +173,47 @@ void Validate(const ceres::Problem& problem, const SolverOptions& options,
   }
 }
 
+// Nothing to optimize (every block constant, or no blocks): both minimizers would trip over
+// Ceres' "empty list means all blocks" conventions, and the answer is known: the gradient over
+// zero variables is empty, so 2.45 holds at the initial point.
+SolverSummary SolveWithoutFreeParameters(ceres::Problem& problem, const SolverOptions& options,
+                                         const std::vector<NamedResidualGroup>& groups) {
+  const auto start = std::chrono::steady_clock::now();
+  SolverSummary summary;
+  summary.minimizer = options.minimizer == SolverOptions::Minimizer::kGaussNewton
+                          ? "gauss_newton"
+                          : "levenberg_marquardt";
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.num_threads = options.num_threads;
+  const double energy = internal::EvaluateEnergy(problem, evaluate);
+  summary.initial_cost = summary.final_cost = energy;
+  if (!std::isfinite(energy)) {
+    summary.termination = "failed: the residuals cannot be evaluated at the initial point";
+  } else {
+    IterationReport report;
+    report.cost = energy;
+    report.evaluate_seconds = internal::SecondsSince(start);
+    report.block_energies = internal::GroupEnergies(problem, groups, options.num_threads);
+    summary.iterations_report.push_back(std::move(report));
+    if (options.callback && !options.callback(summary.iterations_report.back())) {
+      summary.termination = "cancelled";
+    } else {
+      summary.converged = true;
+      summary.termination = "gradient";
+    }
+  }
+  summary.seconds = internal::SecondsSince(start);
+  return summary;
+}
+
 }  // namespace
 
 SolverSummary Solve(ceres::Problem& problem, const SolverOptions& options,
                     const std::vector<NamedResidualGroup>& groups) {
   Validate(problem, options, groups);
+  if (internal::FreeParameters(problem).blocks().empty()) {
+    return SolveWithoutFreeParameters(problem, options, groups);
+  }
   switch (options.minimizer) {
     case SolverOptions::Minimizer::kGaussNewton:
       return internal::SolveGaussNewton(problem, options, groups);

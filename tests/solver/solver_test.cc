@@ -251,6 +251,25 @@ TEST_P(BothMinimizers, GroupEnergiesSumToTheTotalCost) {
   ExpectFiniteReports(summary);
 }
 
+TEST_P(BothMinimizers, AllBlocksConstantIsAlreadyConverged) {
+  double x[2] = {-1.2, 1.0};
+  ceres::Problem problem;
+  const ceres::ResidualBlockId id = problem.AddResidualBlock(new Rosenbrock, nullptr, x);
+  problem.SetParameterBlockConstant(x);
+  SolverOptions options;
+  options.minimizer = GetParam();
+  const SolverSummary summary = formwork::Solve(problem, options, {{"rosenbrock", {id}}});
+  EXPECT_TRUE(summary.converged);
+  EXPECT_EQ(summary.termination, "gradient");
+  EXPECT_EQ(summary.iterations, 0);
+  EXPECT_EQ(x[0], -1.2);
+  EXPECT_EQ(x[1], 1.0);
+  EXPECT_NEAR(summary.final_cost, 24.2, 1e-12);
+  ASSERT_EQ(summary.iterations_report.size(), 1u);
+  ASSERT_EQ(summary.iterations_report[0].block_energies.size(), 1u);
+  EXPECT_NEAR(summary.iterations_report[0].block_energies[0].second, 24.2, 1e-12);
+}
+
 INSTANTIATE_TEST_SUITE_P(Solver, BothMinimizers,
                          ::testing::Values(Minimizer::kGaussNewton,
                                            Minimizer::kLevenbergMarquardt),
