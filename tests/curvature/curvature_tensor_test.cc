@@ -352,6 +352,69 @@ TEST(CurvatureTensor, BoundaryAndIsolatedVerticesStayFinite) {
   }
 }
 
+TEST(CurvatureTensor, NormalRulesAgreeOnSmoothMeshesAndOnlyTheAlignedOneIsContinuous) {
+  // On sampled smooth surfaces the eigenvector along the normal has the eigenvalue closest to
+  // zero, so the thesis's rule and the aligned rule give the same curvatures.
+  const Mesh torus = MakeTorus(1.0, 0.4, 64, 32);
+  const Mesh sphere = MakeIcosphere(0.5, 4);
+  for (const Mesh* mesh : {&torus, &sphere}) {
+    CurvatureOptions thesis;
+    thesis.normal_rule = NormalEigenvalueRule::kClosestToZero;
+    const PrincipalCurvatureField a = EstimatePrincipalCurvatures(*mesh);
+    const PrincipalCurvatureField b = EstimatePrincipalCurvatures(*mesh, thesis);
+    EXPECT_LT((a.kappa1 - b.kappa1).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((a.kappa2 - b.kappa2).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  // A tensor whose kappa2 = t crosses minus the normal eigenvalue 0.06: the closest-to-zero
+  // rule switches from discarding t to discarding 0.06 (kappa2 jumps from 0.06 to -0.07), the
+  // aligned rule follows t.
+  const Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  auto tensor = [](double t) { return Eigen::Vector3d(1.0, t, 0.06).asDiagonal().toDenseMatrix(); };
+  const PrincipalCurvatures before = SelectPrincipalCurvatures(tensor(-0.05), normal);
+  const PrincipalCurvatures after = SelectPrincipalCurvatures(tensor(-0.07), normal);
+  EXPECT_DOUBLE_EQ(before.kappa2, -0.05);
+  EXPECT_DOUBLE_EQ(after.kappa2, -0.07);
+  EXPECT_DOUBLE_EQ(before.normal_eigenvalue, 0.06);
+  const auto thesis = NormalEigenvalueRule::kClosestToZero;
+  EXPECT_DOUBLE_EQ(SelectPrincipalCurvatures(tensor(-0.05), normal, thesis).kappa2, 0.06);
+  EXPECT_DOUBLE_EQ(SelectPrincipalCurvatures(tensor(-0.07), normal, thesis).kappa2, -0.07);
+  // Without a normal the aligned rule falls back to the thesis's.
+  EXPECT_DOUBLE_EQ(SelectPrincipalCurvatures(tensor(-0.05), Eigen::Vector3d::Zero()).kappa2, 0.06);
+}
+
+TEST(CurvatureTensor, DerivativeCasesFollowThePointType) {
+  const Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3d d;
+  d << 0.3, 0.1, 0.2, 0.1, -0.5, 0.4, 0.2, 0.4, 0.7;
+  // Generic: A.4 on the eigenvectors (here the axes: kappa1 = 2 on x, kappa2 = -1 on y).
+  const PrincipalCurvatures generic =
+      SelectPrincipalCurvatures(Eigen::Vector3d(2, -1, 0.01).asDiagonal().toDenseMatrix(), normal);
+  ASSERT_EQ(generic.point, CurvaturePoint::kGeneric);
+  EXPECT_TRUE(PrincipalCurvatureDerivative(generic, d).isApprox(Eigen::Vector2d(0.3, -0.5)));
+  // The swap: kappa1's direction is kappa2's eigenvector.
+  EXPECT_NEAR(std::abs(generic.direction1.y()), 1.0, 1e-15);
+  // Cylindric: kappa1 = 2 distinct, kappa2 = 0 = normal eigenvalue: d kappa2 = trace - d kappa1.
+  const PrincipalCurvatures cylindric =
+      SelectPrincipalCurvatures(Eigen::Vector3d(2, 0, 0).asDiagonal().toDenseMatrix(), normal);
+  ASSERT_EQ(cylindric.point, CurvaturePoint::kCylindric);
+  EXPECT_EQ(cylindric.distinct, 1);
+  EXPECT_NEAR(std::abs(cylindric.normal.z()), 1.0, 1e-15) << "basis rotated to the normal";
+  EXPECT_TRUE(PrincipalCurvatureDerivative(cylindric, d).isApprox(Eigen::Vector2d(0.3, 0.2)));
+  // Concave cylinder: the distinct curvature is kappa2.
+  const PrincipalCurvatures concave =
+      SelectPrincipalCurvatures(Eigen::Vector3d(0, -2, 0).asDiagonal().toDenseMatrix(), normal);
+  ASSERT_EQ(concave.point, CurvaturePoint::kCylindric);
+  EXPECT_EQ(concave.distinct, 2);
+  EXPECT_TRUE(PrincipalCurvatureDerivative(concave, d).isApprox(Eigen::Vector2d(1.0, -0.5)));
+  // Umbilic: the tangent average (0.3 - 0.5) / 2, or dH = trace / 2 of eq. (A.6).
+  const PrincipalCurvatures umbilic =
+      SelectPrincipalCurvatures(Eigen::Vector3d(2, 2, 0.01).asDiagonal().toDenseMatrix(), normal);
+  ASSERT_EQ(umbilic.point, CurvaturePoint::kUmbilic);
+  EXPECT_TRUE(PrincipalCurvatureDerivative(umbilic, d).isApprox(Eigen::Vector2d(-0.1, -0.1)));
+  EXPECT_TRUE(PrincipalCurvatureDerivative(umbilic, d, UmbilicDerivative::kMeanCurvature)
+                  .isApprox(Eigen::Vector2d(0.25, 0.25)));
+}
+
 // Central differences of K against the analytic dK of A.7 to A.16, for every coordinate of every
 // stencil vertex, at the barycentric scale and a larger one, on a randomly perturbed mesh.
 TEST(CurvatureTensor, TensorDerivativesMatchCentralDifferences) {

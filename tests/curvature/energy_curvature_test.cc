@@ -7,6 +7,7 @@
 #include <ceres/crs_matrix.h>
 #include <ceres/gradient_checker.h>
 #include <ceres/problem.h>
+#include <ceres/solver.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -431,6 +432,29 @@ TEST(EnergyCurvature, JacobianAtCylindricPoints) {
   // The vanishing one comes from the trace (A.5), which adds the normal eigenvalue's derivative
   // (measured: 4.3e-3 relative to the gradient's norm at 48 segments).
   EXPECT_LE(worst_kappa2, 1e-2);
+}
+
+// The derivatives drive a solver: Levenberg-Marquardt on the curvature energy alone recovers a
+// noisy torus's curvatures (one vertex fixed against drift).
+TEST(EnergyCurvature, LevenbergMarquardtRestoresCurvatures) {
+  const Mesh reference = MakeTorus(1.0, 0.4, 24, 12);
+  Positions deformed = reference.positions() +
+                       RandomDisplacement(reference.num_vertices(), 0.05 * AverageEdgeLength(reference), 9);
+  const double initial = Evaluate(reference, deformed).energy;
+  auto blocks = AddBlocks(reference, &deformed);
+  blocks->problem.SetParameterBlockConstant(deformed.data());
+  ceres::Solver::Options options;
+  options.max_num_iterations = 50;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.num_threads = 2;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &blocks->problem, &summary);
+  const double final_energy = Evaluate(reference, deformed).energy;
+  std::printf("LM on E_pc: %.4e -> %.4e in %d iterations (%s), %.2f s\n", initial, final_energy,
+              static_cast<int>(summary.iterations.size()), summary.message.c_str(),
+              summary.total_time_in_seconds);
+  EXPECT_TRUE(deformed.allFinite());
+  EXPECT_LT(final_energy, 1e-8 * initial);
 }
 
 }  // namespace
