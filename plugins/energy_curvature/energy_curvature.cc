@@ -120,7 +120,10 @@ class CurvatureEnergy final : public EnergyBlock {
     for (int v = 0; v < n; ++v) {
       const double vertex_weight = context.vertex_weights ? (*context.vertex_weights)[v] : 1.0;
       const double w = weight_ * vertex_weight * areas[v];
-      // Isolated vertices (A_v = 0) and zero-weight vertices carry no energy.
+      // Isolated vertices (A_v = 0) and zero-weight vertices carry no energy. Boundary vertices
+      // keep their term: their tensors miss the boundary edges' creases (beta = 0 there), but
+      // they are the same smooth function of the positions on both meshes, so preserving them
+      // is meaningful and the energy is still zero at the identity.
       if (!(w > 0)) continue;
       CurvatureStencil stencil = BuildCurvatureStencil(reference, v, regions[v]);
       const Eigen::Vector2d target =
