@@ -25,12 +25,13 @@ class CholmodNormalEquations {
 
   struct Result {
     bool ok = false;
-    std::string error;            ///< why it failed, when !ok
-    double regularization = 0.0;  ///< lambda of (J^T J + lambda I) actually factorized
-    double seconds = 0.0;         ///< analysis (if any) + factorization + solves
+    std::string error;              ///< why it failed, when !ok
+    double regularization = 0.0;    ///< lambda of (J^T J + lambda I) actually factorized
+    double assemble_seconds = 0.0;  ///< forming J^T J
+    double factor_seconds = 0.0;    ///< analysis (if any) + factorization + solves
   };
 
-  /// Solves (J^T J + lambda I) d = rhs for d, with lambda = 0 unless the factorization fails
+  /// Forms J^T J and solves (J^T J + lambda I) d = rhs for d, with lambda = 0 unless the factorization fails
   /// (J rank deficient); then lambda grows from 1e-12 to 1e-6 times max diag(J^T J).
   /// `jacobian` is num_rows x num_cols; `rhs` and `solution` have num_cols entries.
   /// Returns a Result with ok = false if no lambda gives a finite solution.

@@ -113,14 +113,15 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
       IterationReport iteration;
       iteration.iteration = k;
 
-      // Assemble: the right-hand side -J^T f; J itself goes to CHOLMOD as is.
+      // The right-hand side -J^T f is Ceres' gradient (of F/2); J^T J is formed by CHOLMOD.
       auto start = Clock::now();
       for (size_t i = 0; i < rhs.size(); ++i) rhs[i] = -gradient[i];
       iteration.assemble_seconds = SecondsSince(start);
 
       const CholmodNormalEquations::Result solved =
           normal_equations.Solve(jacobian, rhs.data(), step.data());
-      iteration.factor_seconds = solved.seconds;
+      iteration.assemble_seconds += solved.assemble_seconds;
+      iteration.factor_seconds = solved.factor_seconds;
       iteration.regularization = solved.regularization;
       if (!solved.ok) return finish(false, "failed: " + solved.error);
 

@@ -35,13 +35,12 @@ struct IterationReport {
   double step_norm = 0.0;
   /// Wall seconds spent evaluating residuals and Jacobians (line search included).
   double evaluate_seconds = 0.0;
-  /// Wall seconds spent assembling the normal equations: the right-hand side -J^T f (J goes to
-  /// CHOLMOD without a copy, which forms J^T J inside its factorization). Levenberg-Marquardt:
-  /// 0, Ceres times assembly together with the factorization.
+  /// Wall seconds spent assembling the normal equations: the sparse product J^T J and the
+  /// right-hand side -J^T f. Levenberg-Marquardt: 0, Ceres times assembly together with the
+  /// factorization.
   double assemble_seconds = 0.0;
-  /// Wall seconds in sparse Cholesky: symbolic analysis (when done), numeric factorization
-  /// (J^T J formed on the fly) and the triangular solves. Levenberg-Marquardt: Ceres' whole
-  /// step-solver time.
+  /// Wall seconds in sparse Cholesky: symbolic analysis (when done), numeric factorization and
+  /// the triangular solves. Levenberg-Marquardt: Ceres' whole step-solver time.
   double factor_seconds = 0.0;
   /// Gauss-Newton only: the diagonal shift lambda of (J^T J + lambda I) used for this step;
   /// 0 unless the plain normal equations could not be factorized (rank-deficient J).
