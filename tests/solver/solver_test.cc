@@ -251,6 +251,62 @@ TEST_P(BothMinimizers, GroupEnergiesSumToTheTotalCost) {
   ExpectFiniteReports(summary);
 }
 
+// The pattern energies use for shared per-iteration work (normals, areas): an
+// EvaluationCallback computes s_i = x_i^2 once per evaluation point, the cost functions only
+// read it. If the solver evaluated without preparing (e.g. a stale cache in the line search),
+// the residuals would not match x and the minimum x_i = sqrt(t_i) would not be found.
+class SquareCache : public ceres::EvaluationCallback {
+ public:
+  explicit SquareCache(const std::vector<double>* x) : x_(x), squares_(x->size()) {}
+  void PrepareForEvaluation(bool /*evaluate_jacobians*/, bool new_evaluation_point) override {
+    ++calls;
+    if (!new_evaluation_point) return;
+    for (size_t i = 0; i < x_->size(); ++i) squares_[i] = (*x_)[i] * (*x_)[i];
+  }
+  double square(size_t i) const { return squares_[i]; }
+  int calls = 0;
+
+ private:
+  const std::vector<double>* x_;
+  std::vector<double> squares_;
+};
+
+class CachedSquare : public ceres::SizedCostFunction<1, 1> {
+ public:
+  CachedSquare(const SquareCache* cache, size_t index, double target)
+      : cache_(cache), index_(index), target_(target) {}
+  bool Evaluate(double const* const* p, double* r, double** jacobians) const override {
+    r[0] = cache_->square(index_) - target_;
+    if (jacobians != nullptr && jacobians[0] != nullptr) jacobians[0][0] = 2.0 * p[0][0];
+    return true;
+  }
+
+ private:
+  const SquareCache* cache_;
+  size_t index_;
+  double target_;
+};
+
+TEST_P(BothMinimizers, SharedQuantitiesFromAnEvaluationCallbackStayCurrent) {
+  std::vector<double> x = {3.0, 0.5, 1.0, 4.0};
+  const std::vector<double> targets = {2.0, 9.0, 0.25, 5.0};
+  SquareCache cache(&x);
+  ceres::Problem::Options problem_options;
+  problem_options.evaluation_callback = &cache;
+  ceres::Problem problem(problem_options);
+  for (size_t i = 0; i < x.size(); ++i) {
+    problem.AddResidualBlock(new CachedSquare(&cache, i, targets[i]), nullptr, &x[i]);
+  }
+  SolverOptions options;
+  options.minimizer = GetParam();
+  const SolverSummary summary = formwork::Solve(problem, options);
+  Print("evaluation callback", summary);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  for (size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], std::sqrt(targets[i]), 1e-7) << i;
+  EXPECT_LT(summary.final_cost, 1e-12);
+  EXPECT_GT(cache.calls, summary.iterations);
+}
+
 TEST_P(BothMinimizers, AllBlocksConstantIsAlreadyConverged) {
   double x[2] = {-1.2, 1.0};
   ceres::Problem problem;
