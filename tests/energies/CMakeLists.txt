@@ -18,3 +18,8 @@ formwork_add_gtest(energy_conformal_test SOURCES energy_conformal_test.cc
 target_include_directories(energy_conformal_test PRIVATE
                            ${PROJECT_SOURCE_DIR}/plugins/energy_conformal)
 add_dependencies(energy_conformal_test energy_conformal)
+
+# Gauss-Newton iterations of the incircle against the cotangent form on one problem (3.4).
+formwork_add_gtest(conformal_convergence_test SOURCES conformal_convergence_test.cc
+                   LIBRARIES formwork_energy_test_support)
+add_dependencies(conformal_convergence_test energy_conformal energy_areal)
