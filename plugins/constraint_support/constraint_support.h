@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -27,17 +28,34 @@ namespace formwork {
 namespace constraint {
 
 /// Throws formwork::Error (owner `id`) unless the context has a reference mesh, deformed
-/// positions, a problem, and (if given) one vertex weight per vertex.
-inline void CheckContext(const char* id, const EnergyContext& context, const ceres::Problem* problem) {
+/// positions and (if given) one vertex weight per vertex. What EnergyBlock::Measure needs.
+inline void CheckGeometry(const char* id, const EnergyContext& context) {
   if (!context.reference) throw Error(id, "no reference mesh in the energy context");
   if (!context.positions) throw Error(id, "no deformed positions in the energy context");
-  if (!problem) throw Error(id, "no ceres::Problem to add residuals to");
   if (context.vertex_weights &&
       context.vertex_weights->size() != context.reference->num_vertices()) {
     throw Error(id, "vertex_weights has " + std::to_string(context.vertex_weights->size()) +
                         " entries for " + std::to_string(context.reference->num_vertices()) +
                         " vertices");
   }
+}
+
+/// CheckGeometry, and a problem to add residuals to. What EnergyBlock::AddResiduals needs.
+inline void CheckContext(const char* id, const EnergyContext& context, const ceres::Problem* problem) {
+  CheckGeometry(id, context);
+  if (!problem) throw Error(id, "no ceres::Problem to add residuals to");
+}
+
+/// Total area of the reference mesh, A_M in (3.18) and (3.10); throws if it is zero.
+inline double ReferenceArea(const char* id, const Mesh& mesh) {
+  const FaceIndices faces = mesh.faces();
+  const Positions p = mesh.positions();
+  double area = 0;
+  for (int f = 0; f < faces.rows(); ++f) {
+    area += 0.5 * (p.row(faces(f, 1)) - p.row(faces(f, 0))).cross(p.row(faces(f, 2)) - p.row(faces(f, 0))).norm();
+  }
+  if (!(area > 0)) throw Error(id, "the reference mesh has no area");
+  return area;
 }
 
 /// The skew matrix [v]x with [v]x w = v x w.
@@ -90,6 +108,12 @@ struct PointStencil {
   Eigen::Vector3d Position(double const* const* parameters) const {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     for (int k = 0; k < count; ++k) p += weight[k] * Eigen::Vector3d(parameters[local[k]]);
+    return p;
+  }
+  /// Position in a `#V x 3` row-major array such as EnergyContext::positions.
+  Eigen::Vector3d PositionIn(const double* positions) const {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int k = 0; k < count; ++k) p += weight[k] * Eigen::Vector3d(positions + 3 * vertex[k]);
     return p;
   }
   Eigen::Vector3d Position(const Positions& positions) const {
@@ -152,6 +176,16 @@ inline double MeanVertexWeight(const EnergyContext& context, const std::vector<i
     total += share[i];
   }
   return total > 0 ? sum / total : 1.0;
+}
+
+/// Evaluates `cost` (no Jacobians) at the parameter blocks `blocks`; NaN residuals if the
+/// cost rejects the geometry. For EnergyBlock::Measure, which reuses the residuals' code.
+inline Eigen::VectorXd EvaluateResiduals(const ceres::CostFunction& cost, const std::vector<double*>& blocks) {
+  Eigen::VectorXd residuals(cost.num_residuals());
+  if (!cost.Evaluate(blocks.data(), residuals.data(), nullptr)) {
+    residuals.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  return residuals;
 }
 
 /// A ceres::DynamicCostFunction whose parameter blocks are `num_vertices` vertices (3 doubles

@@ -76,12 +76,46 @@ class AreaEnergy final : public EnergyBlock {
 
   int AddResiduals(const EnergyContext& context, ceres::Problem* problem) const override {
     constraint::CheckContext(kId, context, problem);
-    const std::vector<int>* selected = context.selection.faces;
-    if (!selected || selected->empty()) throw Error(kId, "no faces in the selection");
+    Patch patch = Prepare(context);
     const double target = context.selection.target;
     if (!(target > 0) || !std::isfinite(target)) {
       throw Error(kId, "the target area must be positive and finite, got " + std::to_string(target));
     }
+    if (weight_ == 0) return 0;
+    // sqrt(k) / A_P makes r^2 = k (A' - Ahat)^2 / A_P^2 (3.15): scaling the mesh by s and the
+    // target by s^2 leaves it unchanged (Sec. 3.3.3).
+    const double scale = std::sqrt(weight_) / patch.rest_area;
+    problem->AddResidualBlock(new AreaCost(patch.local.size(), std::move(patch.triangles), scale, target),
+                              nullptr, patch.local.Blocks(context.positions));
+    return 1;
+  }
+
+  /// The patch's area at context.positions.
+  std::optional<double> Measure(const EnergyContext& context) const override {
+    constraint::CheckGeometry(kId, context);
+    const Patch patch = Prepare(context);
+    const FaceIndices faces = context.reference->faces();
+    const double* x = context.positions;
+    double area = 0;
+    for (int f : *context.selection.faces) {
+      const Eigen::Vector3d a(x + 3 * faces(f, 0)), b(x + 3 * faces(f, 1)), c(x + 3 * faces(f, 2));
+      area += 0.5 * (b - a).cross(c - a).norm();
+    }
+    return area;
+  }
+
+ private:
+  struct Patch {
+    LocalVertices local;
+    std::vector<std::array<int, 3>> triangles;  // local vertex indices
+    double rest_area = 0;
+  };
+
+  // Checks the patch (faces in range, none twice, none of zero reference area) and numbers its
+  // vertices.
+  static Patch Prepare(const EnergyContext& context) {
+    const std::vector<int>* selected = context.selection.faces;
+    if (!selected || selected->empty()) throw Error(kId, "no faces in the selection");
     const FaceIndices faces = context.reference->faces();
     const Positions rest = context.reference->positions();
     std::vector<int> sorted = *selected;
@@ -89,9 +123,7 @@ class AreaEnergy final : public EnergyBlock {
     if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
       throw Error(kId, "the patch lists a face twice; its area would count twice");
     }
-    LocalVertices local;
-    std::vector<std::array<int, 3>> triangles;
-    double rest_area = 0;
+    Patch patch;
     for (int f : *selected) {
       if (f < 0 || f >= faces.rows()) {
         throw Error(kId, "patch face " + std::to_string(f) + " outside [0, " +
@@ -102,19 +134,12 @@ class AreaEnergy final : public EnergyBlock {
       if (!(area > 0)) {
         throw Error(kId, "patch face " + std::to_string(f) + " has zero area on the reference mesh");
       }
-      rest_area += area;
-      triangles.push_back({local.Add(faces(f, 0)), local.Add(faces(f, 1)), local.Add(faces(f, 2))});
+      patch.rest_area += area;
+      patch.triangles.push_back({patch.local.Add(faces(f, 0)), patch.local.Add(faces(f, 1)), patch.local.Add(faces(f, 2))});
     }
-    if (weight_ == 0) return 0;
-    // sqrt(k) / A_P makes r^2 = k (A' - Ahat)^2 / A_P^2 (3.15): scaling the mesh by s and the
-    // target by s^2 leaves it unchanged (Sec. 3.3.3).
-    const double scale = std::sqrt(weight_) / rest_area;
-    problem->AddResidualBlock(new AreaCost(local.size(), std::move(triangles), scale, target),
-                              nullptr, local.Blocks(context.positions));
-    return 1;
+    return patch;
   }
 
- private:
   double weight_;
 };
 

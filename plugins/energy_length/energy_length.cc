@@ -73,45 +73,66 @@ class LengthEnergy final : public EnergyBlock {
 
   int AddResiduals(const EnergyContext& context, ceres::Problem* problem) const override {
     constraint::CheckContext(kId, context, problem);
+    Segments path = Prepare(context);
+    const double target = context.selection.target;
+    if (!(target > 0) || !std::isfinite(target)) {
+      throw Error(kId, "the target length must be positive and finite, got " + std::to_string(target));
+    }
+    if (weight_ == 0) return 0;
+    // sqrt(k) / l_D makes r^2 = k (l' - lhat)^2 / l_D^2 (3.16): scaling the mesh and the target
+    // by s leaves it unchanged (scale invariance, Sec. 3.3.3).
+    const double scale = std::sqrt(weight_) / path.rest_length;
+    problem->AddResidualBlock(new LengthCost(path.local.size(), std::move(path.segments), scale, target),
+                              nullptr, path.local.Blocks(context.positions));
+    return 1;
+  }
+
+  /// The path's length at context.positions.
+  std::optional<double> Measure(const EnergyContext& context) const override {
+    constraint::CheckGeometry(kId, context);
+    const Segments path = Prepare(context);
+    double length = 0;
+    for (const auto& [a, b] : path.segments) {
+      length += (b.PositionIn(context.positions) - a.PositionIn(context.positions)).norm();
+    }
+    return length;
+  }
+
+ private:
+  struct Segments {
+    LocalVertices local;
+    std::vector<std::pair<PointStencil, PointStencil>> segments;
+    double rest_length = 0;
+  };
+
+  // Checks the path and builds its segments' stencils over the deduplicated vertices.
+  static Segments Prepare(const EnergyContext& context) {
     const SurfacePath* path = context.selection.path;
     if (!path) throw Error(kId, "no path in the selection");
     if (path->num_segments() < 1) {
       throw Error(kId, "the path has " + std::to_string(path->points.size()) +
                            " points; a length needs at least 2");
     }
-    const double target = context.selection.target;
-    if (!(target > 0) || !std::isfinite(target)) {
-      throw Error(kId, "the target length must be positive and finite, got " + std::to_string(target));
-    }
     const FaceIndices faces = context.reference->faces();
     const Positions rest = context.reference->positions();
-    LocalVertices local;
+    Segments result;
     std::vector<PointStencil> points;
     for (size_t i = 0; i < path->points.size(); ++i) {
-      points.push_back(constraint::MakeStencil(kId, faces, path->points[i], static_cast<int>(i), &local));
+      points.push_back(constraint::MakeStencil(kId, faces, path->points[i], static_cast<int>(i), &result.local));
     }
-    std::vector<std::pair<PointStencil, PointStencil>> segments;
-    double rest_length = 0;
     for (int s = 0; s < path->num_segments(); ++s) {
       const PointStencil& a = points[s];
       const PointStencil& b = points[(s + 1) % points.size()];
       // A repeated point (e.g. where two shortest paths join) is a segment of length zero in
       // every deformation: it adds nothing to the length and would only make Evaluate fail.
       if (constraint::SameSurfacePoint(a, b)) continue;
-      rest_length += (b.Position(rest) - a.Position(rest)).norm();
-      segments.emplace_back(a, b);
+      result.rest_length += (b.Position(rest) - a.Position(rest)).norm();
+      result.segments.emplace_back(a, b);
     }
-    if (!(rest_length > 0)) throw Error(kId, "the path has zero length on the reference mesh");
-    if (weight_ == 0) return 0;
-    // sqrt(k) / l_D makes r^2 = k (l' - lhat)^2 / l_D^2 (3.16): scaling the mesh and the target
-    // by s leaves it unchanged (scale invariance, Sec. 3.3.3).
-    const double scale = std::sqrt(weight_) / rest_length;
-    problem->AddResidualBlock(new LengthCost(local.size(), std::move(segments), scale, target),
-                              nullptr, local.Blocks(context.positions));
-    return 1;
+    if (!(result.rest_length > 0)) throw Error(kId, "the path has zero length on the reference mesh");
+    return result;
   }
 
- private:
   double weight_;
 };
 

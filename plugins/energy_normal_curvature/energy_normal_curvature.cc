@@ -179,13 +179,8 @@ class NormalCurvatureEnergy final : public EnergyBlock {
 
   int AddResiduals(const EnergyContext& context, ceres::Problem* problem) const override {
     constraint::CheckContext(kId, context, problem);
-    const SurfacePath* path = context.selection.path;
-    if (!path) throw Error(kId, "no path in the selection");
-    const int num_segments = path->num_segments();
-    if (num_segments < 1) {
-      throw Error(kId, "the path has " + std::to_string(path->points.size()) +
-                           " points; a normal curvature needs at least 2");
-    }
+    std::vector<Term> terms = Prepare(context);
+    const int num_segments = context.selection.path->num_segments();
     const Eigen::VectorXd* per_segment = context.selection.targets_per_element;
     if (per_segment && per_segment->size() != num_segments) {
       throw Error(kId, "targets_per_element has " + std::to_string(per_segment->size()) +
@@ -195,42 +190,81 @@ class NormalCurvatureEnergy final : public EnergyBlock {
     if (per_segment ? !per_segment->allFinite() : !std::isfinite(context.selection.target)) {
       throw Error(kId, "the target curvature is not finite");
     }
+    if (weight_ == 0) return 0;
+    const double root_area = std::sqrt(constraint::ReferenceArea(kId, *context.reference));
+    for (Term& term : terms) {
+      const double target = per_segment ? (*per_segment)[term.segment] : context.selection.target;
+      const double scale = std::sqrt(weight_ * root_area * term.rest_length * term.vertex_weight);
+      problem->AddResidualBlock(new NormalCurvatureCost(term.local.size(), std::move(term.stencil), scale, target),
+                                nullptr, term.local.Blocks(context.positions));
+    }
+    return static_cast<int>(terms.size());
+  }
+
+  /// The mean normal curvature along the path at context.positions, each segment weighted by
+  /// its reference length as in (3.18): sum_i l_qi kappa_i / sum_i l_qi. A factor of it gives
+  /// one target for the whole path (like the horse's spine set to its average, Fig. 3.12).
+  /// NaN where the deformed geometry has no curvature (a collapsed segment or normal).
+  std::optional<double> Measure(const EnergyContext& context) const override {
+    constraint::CheckGeometry(kId, context);
+    double weighted = 0, total = 0;
+    for (Term& term : Prepare(context)) {
+      const NormalCurvatureCost cost(term.local.size(), std::move(term.stencil), 1.0, 0.0);
+      weighted += term.rest_length * constraint::EvaluateResiduals(cost, term.local.Blocks(context.positions))[0];
+      total += term.rest_length;
+    }
+    return weighted / total;
+  }
+
+ private:
+  // One segment's residual before its weight and target are known.
+  struct Term {
+    int segment = 0;
+    LocalVertices local;
+    SegmentStencil stencil;
+    double rest_length = 0;
+    double vertex_weight = 1;
+  };
+
+  // Checks the path and builds every segment's stencil: its two points and the one-rings of
+  // their vertices (for the vertex normals), over deduplicated vertex blocks.
+  static std::vector<Term> Prepare(const EnergyContext& context) {
+    const SurfacePath* path = context.selection.path;
+    if (!path) throw Error(kId, "no path in the selection");
+    const int num_segments = path->num_segments();
+    if (num_segments < 1) {
+      throw Error(kId, "the path has " + std::to_string(path->points.size()) +
+                           " points; a normal curvature needs at least 2");
+    }
     const Mesh& reference = *context.reference;
     const FaceIndices faces = reference.faces();
     const Positions rest = reference.positions();
     const std::vector<std::vector<int>> around = VertexFaces(faces, reference.num_vertices());
-    double total_area = 0;
-    for (int f = 0; f < faces.rows(); ++f) {
-      total_area += 0.5 * (rest.row(faces(f, 1)) - rest.row(faces(f, 0)))
-                              .cross(rest.row(faces(f, 2)) - rest.row(faces(f, 0)))
-                              .norm();
-    }
-    if (!(total_area > 0)) throw Error(kId, "the reference mesh has no area");
     std::vector<PointStencil> points;
     for (size_t i = 0; i < path->points.size(); ++i) {
       points.push_back(constraint::MakeStencil(kId, faces, path->points[i], static_cast<int>(i), nullptr));
     }
-    if (weight_ == 0) return 0;
-    int added = 0;
+    std::vector<Term> terms;
     for (int i = 0; i < num_segments; ++i) {
       const PointStencil& a0 = points[i];
       const PointStencil& b0 = points[(i + 1) % points.size()];
       // A repeated point has no segment to measure along (e.g. where two shortest paths join).
       if (constraint::SameSurfacePoint(a0, b0)) continue;
-      const double rest_length = (b0.Position(rest) - a0.Position(rest)).norm();
-      if (!(rest_length > 0)) {
+      Term term;
+      term.segment = i;
+      term.rest_length = (b0.Position(rest) - a0.Position(rest)).norm();
+      if (!(term.rest_length > 0)) {
         throw Error(kId, "segment " + std::to_string(i) + " has zero length on the reference mesh");
       }
-      LocalVertices local;
-      SegmentStencil stencil;
+      SegmentStencil& stencil = term.stencil;
       stencil.a = a0;
       stencil.b = b0;
-      std::vector<int> shared_vertices;
+      std::vector<int> point_vertices;
       std::vector<double> shares;
       auto add_point = [&](PointStencil& p, std::array<int, 3>& normal_of) {
         for (int k = 0; k < p.count; ++k) {
-          p.local[k] = local.Add(p.vertex[k]);
-          shared_vertices.push_back(p.vertex[k]);
+          p.local[k] = term.local.Add(p.vertex[k]);
+          point_vertices.push_back(p.vertex[k]);
           shares.push_back(p.weight[k]);
           int found = -1;
           for (size_t q = 0; q < stencil.normals.size(); ++q) {
@@ -243,7 +277,7 @@ class NormalCurvatureEnergy final : public EnergyBlock {
             NormalStencil normal;
             normal.local = p.local[k];
             for (int f : around[p.vertex[k]]) {
-              normal.faces.push_back({local.Add(faces(f, 0)), local.Add(faces(f, 1)), local.Add(faces(f, 2))});
+              normal.faces.push_back({term.local.Add(faces(f, 0)), term.local.Add(faces(f, 1)), term.local.Add(faces(f, 2))});
             }
             stencil.normals.push_back(std::move(normal));
             found = static_cast<int>(stencil.normals.size()) - 1;
@@ -253,17 +287,13 @@ class NormalCurvatureEnergy final : public EnergyBlock {
       };
       add_point(stencil.a, stencil.normal_of_a);
       add_point(stencil.b, stencil.normal_of_b);
-      const double vertex_weight = constraint::MeanVertexWeight(context, shared_vertices, shares);
-      const double target = per_segment ? (*per_segment)[i] : context.selection.target;
-      const double scale = std::sqrt(weight_ * std::sqrt(total_area) * rest_length * vertex_weight);
-      problem->AddResidualBlock(new NormalCurvatureCost(local.size(), std::move(stencil), scale, target),
-                                nullptr, local.Blocks(context.positions));
-      ++added;
+      term.vertex_weight = constraint::MeanVertexWeight(context, point_vertices, shares);
+      terms.push_back(std::move(term));
     }
-    return added;
+    if (terms.empty()) throw Error(kId, "the path has no segment of non-zero length");
+    return terms;
   }
 
- private:
   double weight_;
 };
 

@@ -105,11 +105,10 @@ class PathCurvatureEnergy final : public EnergyBlock {
 
   int AddResiduals(const EnergyContext& context, ceres::Problem* problem) const override {
     constraint::CheckContext(kId, context, problem);
-    const SurfacePath* path = context.selection.path;
-    if (!path) throw Error(kId, "no path in the selection");
-    const int n = static_cast<int>(path->points.size());
-    const int num_interior = path->closed ? n : n - 2;
-    if (n < 3) throw Error(kId, "the path has " + std::to_string(n) + " points; a curvature needs at least 3");
+    std::vector<Term> terms = Prepare(context);
+    const SurfacePath& path = *context.selection.path;
+    const int n = static_cast<int>(path.points.size());
+    const int num_interior = path.closed ? n : n - 2;
     const Eigen::VectorXd* per_point = context.selection.targets_per_element;
     if (per_point && per_point->size() != num_interior) {
       throw Error(kId, "targets_per_element has " + std::to_string(per_point->size()) +
@@ -119,16 +118,49 @@ class PathCurvatureEnergy final : public EnergyBlock {
     if (per_point ? !per_point->allFinite() : !std::isfinite(context.selection.target)) {
       throw Error(kId, "the target curvature is not finite");
     }
-    const Mesh& reference = *context.reference;
-    const FaceIndices faces = reference.faces();
-    const Positions rest = reference.positions();
-    double total_area = 0;
-    for (int f = 0; f < faces.rows(); ++f) {
-      total_area += 0.5 * (rest.row(faces(f, 1)) - rest.row(faces(f, 0)))
-                              .cross(rest.row(faces(f, 2)) - rest.row(faces(f, 0)))
-                              .norm();
+    if (weight_ == 0) return 0;
+    const double root_area = std::sqrt(constraint::ReferenceArea(kId, *context.reference));
+    for (const Term& term : terms) {
+      const double target =
+          per_point ? (*per_point)[path.closed ? term.point : term.point - 1] : context.selection.target;
+      const double scale = std::sqrt(weight_ * root_area * term.rest_mean_length * term.vertex_weight);
+      problem->AddResidualBlock(new PathCurvatureCost(term.local.size(), term.stencil, scale, target, target == 0),
+                                nullptr, term.local.Blocks(context.positions));
     }
-    if (!(total_area > 0)) throw Error(kId, "the reference mesh has no area");
+    return static_cast<int>(terms.size());
+  }
+
+  /// The mean curvature of the path at context.positions, each interior point weighted by its
+  /// reference lbar as in the energy: sum_j lbar_j kappa_j / sum_j lbar_j. NaN where an edge
+  /// has collapsed.
+  std::optional<double> Measure(const EnergyContext& context) const override {
+    constraint::CheckGeometry(kId, context);
+    double weighted = 0, total = 0;
+    for (const Term& term : Prepare(context)) {
+      const PathCurvatureCost cost(term.local.size(), term.stencil, 1.0, 0.0, false);
+      weighted += term.rest_mean_length * constraint::EvaluateResiduals(cost, term.local.Blocks(context.positions))[0];
+      total += term.rest_mean_length;
+    }
+    return weighted / total;
+  }
+
+ private:
+  // One interior point's residual before its weight and target are known.
+  struct Term {
+    int point = 0;  // index in the path as given
+    LocalVertices local;
+    std::array<PointStencil, 3> stencil;
+    double rest_mean_length = 0;
+    double vertex_weight = 1;
+  };
+
+  static std::vector<Term> Prepare(const EnergyContext& context) {
+    const SurfacePath* path = context.selection.path;
+    if (!path) throw Error(kId, "no path in the selection");
+    const int n = static_cast<int>(path->points.size());
+    if (n < 3) throw Error(kId, "the path has " + std::to_string(n) + " points; a curvature needs at least 3");
+    const FaceIndices faces = context.reference->faces();
+    const Positions rest = context.reference->positions();
     // Drop repeated points (e.g. where two shortest paths join): they have no tangent. Each kept
     // point remembers its index in the path for its target.
     std::vector<PointStencil> points;
@@ -145,37 +177,31 @@ class PathCurvatureEnergy final : public EnergyBlock {
     }
     const int m = static_cast<int>(points.size());
     if (m < 3) throw Error(kId, "the path has fewer than 3 distinct points");
-    if (weight_ == 0) return 0;
-    int added = 0;
+    std::vector<Term> terms;
     for (int j = path->closed ? 0 : 1; j < (path->closed ? m : m - 1); ++j) {
-      std::array<PointStencil, 3> stencil = {points[(j + m - 1) % m], points[j], points[(j + 1) % m]};
-      const double mean_length = 0.5 * ((stencil[1].Position(rest) - stencil[0].Position(rest)).norm() +
-                                        (stencil[2].Position(rest) - stencil[1].Position(rest)).norm());
-      if (!(mean_length > 0)) {
+      Term term;
+      term.point = original[j];
+      term.stencil = {points[(j + m - 1) % m], points[j], points[(j + 1) % m]};
+      term.rest_mean_length = 0.5 * ((term.stencil[1].Position(rest) - term.stencil[0].Position(rest)).norm() +
+                                     (term.stencil[2].Position(rest) - term.stencil[1].Position(rest)).norm());
+      if (!(term.rest_mean_length > 0)) {
         throw Error(kId, "path point " + std::to_string(original[j]) + " has zero-length edges on the reference mesh");
       }
-      LocalVertices local;
       std::vector<int> vertices;
       std::vector<double> shares;
-      for (PointStencil& p : stencil) {
+      for (PointStencil& p : term.stencil) {
         for (int k = 0; k < p.count; ++k) {
-          p.local[k] = local.Add(p.vertex[k]);
+          p.local[k] = term.local.Add(p.vertex[k]);
           vertices.push_back(p.vertex[k]);
           shares.push_back(p.weight[k]);
         }
       }
-      const double target =
-          per_point ? (*per_point)[path->closed ? original[j] : original[j] - 1] : context.selection.target;
-      const double scale = std::sqrt(weight_ * std::sqrt(total_area) * mean_length *
-                                     constraint::MeanVertexWeight(context, vertices, shares));
-      problem->AddResidualBlock(new PathCurvatureCost(local.size(), stencil, scale, target, target == 0),
-                                nullptr, local.Blocks(context.positions));
-      ++added;
+      term.vertex_weight = constraint::MeanVertexWeight(context, vertices, shares);
+      terms.push_back(std::move(term));
     }
-    return added;
+    return terms;
   }
 
- private:
   double weight_;
 };
 

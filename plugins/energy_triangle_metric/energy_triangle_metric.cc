@@ -17,7 +17,8 @@
 // or every face in order if null): alphahat_0, alphahat_1, alphahat_2 (radians, at the face's
 // vertices in Mesh::faces() order; all three or none) and Ahat (reference units squared).
 // NaN means "no target" for that face's angles (all three NaN) or area, so the same layout
-// gives angles only, areas only, or both.
+// gives angles only, areas only, or both. Measure() keeps the default (no value): there is no
+// single quantity to scale by a factor or to report.
 #include <ceres/problem.h>
 
 #include <algorithm>

@@ -120,6 +120,18 @@ TEST(EnergyArea, ZeroAtTheCurrentArea) {
               std::pow(0.1 * current / rest, 2), 1e-14);
 }
 
+TEST(EnergyArea, MeasuresTheCurrentArea) {
+  const Mesh sphere = MakeIcosphere(0.5, 2);
+  Positions deformed = sphere.positions() + RandomDisplacement(sphere.num_vertices(), 0.05, 25);
+  std::vector<int> patch;
+  for (int f = 0; f < sphere.num_faces(); f += 2) patch.push_back(f);
+  EnergyContext context = Context(sphere, deformed, PatchSelection(patch, 0.0));  // no target needed
+  const std::optional<double> area = MakeBlock(kId)->Measure(context);
+  ASSERT_TRUE(area.has_value());
+  std::cout << "Measure: " << *area << " (computed here " << PatchArea(sphere, deformed, patch) << ")\n";
+  EXPECT_NEAR(*area, PatchArea(sphere, deformed, patch), 1e-12);
+}
+
 TEST(EnergyArea, ScaleInvariant) {
   const Mesh sphere = MakeIcosphere(0.5, 2);
   const Positions displacement = RandomDisplacement(sphere.num_vertices(), 0.05, 24);

@@ -127,6 +127,19 @@ TEST(EnergyLength, ZeroAtTheCurrentLength) {
   EXPECT_NEAR(off.energy, std::pow(0.01 * current / rest_length, 2), 1e-15);
 }
 
+TEST(EnergyLength, MeasuresTheCurrentLength) {
+  const Mesh sphere = MakeIcosphere(0.5, 2);
+  Positions deformed = sphere.positions() + RandomDisplacement(sphere.num_vertices(), 0.05, 10);
+  const SurfacePath path = RandomFacePath(sphere, 20, true, 13);
+  EnergyContext context = Context(sphere, deformed, PathSelection(path, 0.0));  // no target needed
+  const std::optional<double> length = MakeBlock(kId)->Measure(context);
+  ASSERT_TRUE(length.has_value());
+  std::cout << "Measure: " << *length << " (computed here " << PathLength(sphere, deformed, path) << ")\n";
+  EXPECT_NEAR(*length, PathLength(sphere, deformed, path), 1e-12);
+  context.selection.path = nullptr;
+  EXPECT_THROW(MakeBlock(kId)->Measure(context), Error);
+}
+
 TEST(EnergyLength, ScaleInvariant) {
   const Mesh sphere = MakeIcosphere(0.5, 2);
   const Positions displacement = RandomDisplacement(sphere.num_vertices(), 0.05, 8);

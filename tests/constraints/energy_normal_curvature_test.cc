@@ -242,6 +242,33 @@ TEST(EnergyNormalCurvature, CylinderCircumferenceAndAxis) {
   }
 }
 
+TEST(EnergyNormalCurvature, MeasuresTheLengthWeightedMean) {
+  const auto block = MakeBlock(kId);
+  const Mesh sphere = MakeUvSphere(0.5, 32, 64);
+  Positions p = sphere.positions();
+  const SurfacePath equator = PathThroughVertices(sphere, RingAtHeight(sphere, 0.0), true);
+  const std::optional<double> on_sphere = block->Measure(Context(sphere, p, PathSelection(equator, 0.0)));
+  ASSERT_TRUE(on_sphere.has_value());
+  EXPECT_NEAR(*on_sphere, 2.0, 1e-9);
+  // On a random walk: sum l_i kappa_i / sum l_i with the reference lengths.
+  const Mesh vase = MakeSurfaceOfRevolution([](double z) { return 0.4 + 0.1 * std::sin(6 * z); }, 0, 1, 16, 24);
+  Positions deformed = vase.positions() + RandomDisplacement(vase.num_vertices(), 0.01, 45);
+  const SurfacePath walk = FaceWalkPath(vase, 40, 46);
+  const Eigen::VectorXd kappa = CurvatureOf(vase, deformed, walk);
+  double weighted = 0, total = 0;
+  for (int s = 0; s < walk.num_segments(); ++s) {
+    const double l = (PointPosition(vase, vase.positions(), walk.points[s + 1]) -
+                      PointPosition(vase, vase.positions(), walk.points[s])).norm();
+    weighted += l * kappa[s];
+    total += l;
+  }
+  const std::optional<double> mean = block->Measure(Context(vase, deformed, PathSelection(walk, 0.0)));
+  ASSERT_TRUE(mean.has_value());
+  std::cout << "Measure: equator " << *on_sphere << ", vase walk " << *mean << " (computed here " << weighted / total
+            << ")\n";
+  EXPECT_NEAR(*mean, weighted / total, 1e-10);
+}
+
 TEST(EnergyNormalCurvature, ZeroAtTheCurrentCurvatures) {
   const Mesh sphere = MakeIcosphere(0.5, 2);
   const Positions deformed = sphere.positions() + RandomDisplacement(sphere.num_vertices(), 0.03, 39);

@@ -183,6 +183,21 @@ TEST(EnergyPathCurvature, PerPointTargets) {
   EXPECT_THROW(block->AddResiduals(Context(sphere, deformed, PathSelection(open, 0, &targets)), &problem), Error);
 }
 
+TEST(EnergyPathCurvature, MeasuresTheMeanCurvature) {
+  const Mesh sphere = MakeUvSphere(0.5, 16, 48);
+  Positions p = sphere.positions();
+  const SurfacePath equator = PathThroughVertices(sphere, RingAtHeight(sphere, 0.0), true);
+  const std::optional<double> kappa = MakeBlock(kId)->Measure(Context(sphere, p, PathSelection(equator, 0.0)));
+  ASSERT_TRUE(kappa.has_value());
+  std::cout << "Measure on the equator of a sphere r = 0.5: " << *kappa << "\n";
+  EXPECT_NEAR(*kappa, 2.0, 1e-12);
+  const Mesh grid = MakePlaneGrid(2.0, 3.0, 4, 6);
+  Positions flat = grid.positions();
+  SurfacePath line;
+  for (double t : {0.0, 0.3, 0.5, 1.0}) line.points.push_back(OnPlane(grid, 0.1 + 1.8 * t, 0.1 + 2.7 * t));
+  EXPECT_NEAR(*MakeBlock(kId)->Measure(Context(grid, flat, PathSelection(line, 0.0))), 0.0, 1e-12);
+}
+
 TEST(EnergyPathCurvature, ScaleInvariant) {
   const Mesh sphere = MakeIcosphere(0.5, 2);
   const Positions displacement = RandomDisplacement(sphere.num_vertices(), 0.03, 56);

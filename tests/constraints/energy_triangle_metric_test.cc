@@ -159,6 +159,14 @@ TEST(EnergyTriangleMetric, VertexWeightsUseTheFaceMean) {
   EXPECT_NEAR(Evaluate(*block, grid, grid.positions(), FaceTargets(nullptr, targets), &four).energy, 4 * 0.5, 1e-12);
 }
 
+TEST(EnergyTriangleMetric, HasNoSingleMeasuredValue) {
+  // Its targets are per element; there is no one quantity for a factor or a report.
+  const Mesh grid = MakePlaneGrid(2.0, 3.0, 4, 6);
+  Positions p = grid.positions();
+  const Eigen::VectorXd targets = CurrentMetric(grid, p);
+  EXPECT_FALSE(MakeBlock(kId)->Measure(Context(grid, p, FaceTargets(nullptr, targets))).has_value());
+}
+
 TEST(EnergyTriangleMetric, DegenerateAndBadInput) {
   const Mesh grid = MakePlaneGrid(2.0, 3.0, 4, 6);
   const Eigen::VectorXd good = CurrentMetric(grid, grid.positions());
