@@ -268,6 +268,41 @@ TEST(EnergyConformal, AngleFormIsEquation311NotTheMipsEnergy) {
   }
 }
 
+TEST(EnergyConformal, StretchIsIndependentOfTheTessellation) {
+  // The figure after (3.11): stretching a non-uniformly tessellated patch along one axis, the
+  // MIPS forms measure the same distortion whatever the triangles, the angle form does not.
+  // Stretching by a along x maps every face by diag(a, 1): sigma1/sigma2 + sigma2/sigma1 =
+  // a + 1/a on each face, so k E_conf_M = k (a + 1/a) exactly.
+  const Mesh regular = MakePlaneGrid(1.0, 1.0, 10, 10);
+  Positions moved = regular.positions();
+  const Positions jitter = testing::RandomDisplacement(regular.num_vertices(), 0.035, 121);
+  for (int v = 0; v < regular.num_vertices(); ++v) {
+    if (regular.om().is_boundary(TriMesh::VertexHandle(v))) continue;
+    moved(v, 0) += jitter(v, 0);
+    moved(v, 1) += jitter(v, 1);
+  }
+  const Mesh irregular = Mesh::FromArrays(moved, regular.faces());
+  const double a = 2.5, k = 0.8;
+  double angle_energies[2];
+  int index = 0;
+  for (const Mesh* mesh : {&regular, &irregular}) {
+    Positions stretched = mesh->positions();
+    stretched.col(0) *= a;
+    const double incircle = Energy("incircle", k, *mesh, stretched);
+    const double cotangent = Energy("cotangent", k, *mesh, stretched);
+    angle_energies[index] = Energy("angle", k, *mesh, stretched);
+    std::cout << "energy.conformal stretch by " << a << " of the "
+              << (index == 0 ? "regular" : "irregular") << " grid: incircle " << incircle
+              << ", cotangent " << cotangent << " (k (a + 1/a) = " << k * (a + 1 / a)
+              << "), angle " << angle_energies[index] << "\n";
+    EXPECT_NEAR(incircle, k * (a + 1 / a), 1e-12);
+    EXPECT_NEAR(cotangent, k * (a + 1 / a), 1e-12);
+    ++index;
+  }
+  EXPECT_GT(std::abs(angle_energies[1] - angle_energies[0]), 1e-3 * angle_energies[0])
+      << "the angle form depends on the tessellation";
+}
+
 TEST(EnergyConformal, InvariantUnderSimilaritiesOfTheDeformedMesh) {
   const Mesh mesh = testing::PerturbedIcosphere(2, 0.03, 81);
   const Positions deformed = testing::RandomDeformation(mesh, 0.03, 82);
