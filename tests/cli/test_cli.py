@@ -2,6 +2,7 @@
 """End-to-end tests of the `formwork` command line: reports, JSON output, help, and a clean
 one-line failure with a non-zero exit for every kind of bad input."""
 import json
+import math
 import os
 import subprocess
 from pathlib import Path
@@ -122,3 +123,79 @@ def test_missing_file():
     result = run("info", "/nonexistent/mesh.off")
     assert result.returncode == 1
     assert result.stderr.strip() == "formwork info: /nonexistent/mesh.off: no such file"
+
+
+def write_uv_sphere(path, rings=16, segments=32):
+    """A closed unit sphere as OFF, outward oriented (stdlib only)."""
+    points = [(0.0, 0.0, 1.0)]
+    for i in range(1, rings):
+        theta = math.pi * i / rings
+        for j in range(segments):
+            phi = 2 * math.pi * j / segments
+            points.append((math.sin(theta) * math.cos(phi), math.sin(theta) * math.sin(phi), math.cos(theta)))
+    points.append((0.0, 0.0, -1.0))
+    south = len(points) - 1
+
+    def ring(i, j):
+        return 1 + i * segments + j % segments
+
+    faces = [(0, ring(0, j), ring(0, j + 1)) for j in range(segments)]
+    for i in range(rings - 2):
+        for j in range(segments):
+            faces.append((ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)))
+            faces.append((ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)))
+    faces += [(south, ring(rings - 2, j + 1), ring(rings - 2, j)) for j in range(segments)]
+    lines = ["OFF", f"{len(points)} {len(faces)} 0"]
+    lines += [f"{x!r} {y!r} {z!r}" for x, y, z in points]
+    lines += [f"3 {a} {b} {c}" for a, b, c in faces]
+    path.write_text("\n".join(lines) + "\n")
+
+
+EQUATOR = {
+    "weights": {"conformal": 1.0, "areal": 1e-5, "position": 0.001},
+    "constraints": [{"type": "length", "path": {"plane": {"point": [0, 0, 0.01], "normal": [0, 0, 1]}},
+                     "factor": 0.8}],
+    "solver": {"max_iterations": 100},
+}
+
+
+def test_deform_writes_mesh_and_report(tmp_path):
+    mesh, constraints = tmp_path / "sphere.off", tmp_path / "c.json"
+    write_uv_sphere(mesh)
+    constraints.write_text(json.dumps(EQUATOR))
+    out, report_path = tmp_path / "out.off", tmp_path / "report.json"
+    result = run("deform", mesh, "--constraints", constraints, "--out", out, "--report", report_path, "--json")
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report == json.loads(report_path.read_text())
+    for key in ("converged", "iterations", "seconds", "minimizer"):
+        assert key in report
+    constraint = report["constraints"][0]
+    assert constraint["relative_error"] < 0.02, constraint
+    assert "iteration   0" in result.stderr  # progress on stderr
+    info = json.loads(run("info", "--json", out).stdout)
+    assert info["vertices"] == json.loads(run("info", "--json", mesh).stdout)["vertices"]
+    # Outputs are never silently replaced, and the input never.
+    again = run("deform", mesh, "-c", constraints, "-o", out)
+    assert again.returncode == 1 and "refusing to overwrite" in again.stderr
+    into_input = run("deform", mesh, "-c", constraints, "-o", mesh, "--overwrite")
+    assert into_input.returncode == 1 and "is the input mesh" in into_input.stderr
+
+
+def test_deform_bad_constraints_fail_in_one_line(tmp_path):
+    mesh = tmp_path / "sphere.off"
+    write_uv_sphere(mesh, 8, 12)
+    cases = {
+        "syntax.json": ("{\n  \"weights\": {,\n}", "syntax.json:2: invalid JSON"),
+        "key.json": (json.dumps({"constraints": [{"type": "area", "patch": {"faces": [0]}, "factor": 2,
+                                                  "weigth": 3}]}),
+                     "key.json: constraints[0]: unknown key 'weigth'"),
+        "empty.json": ("", "empty.json: the file is empty"),
+    }
+    for name, (text, message) in cases.items():
+        (tmp_path / name).write_text(text)
+        result = run("deform", mesh, "-c", tmp_path / name, "-o", tmp_path / "out.off")
+        assert result.returncode == 1, result.stderr
+        assert message in result.stderr, result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+        assert not (tmp_path / "out.off").exists()

@@ -1,3 +1,6 @@
 # SPDX-License-Identifier: MIT
 # The deformation pipeline: constraints files, hard and soft constraints, reports, end to end.
 formwork_add_gtest(deformation_setup_test SOURCES deformation_setup_test.cc)
+formwork_add_gtest(deformation_test SOURCES deformation_test.cc)
+# The end-to-end runs need the energy plugins of the build tree.
+add_dependencies(deformation_test energy_position energy_areal energy_conformal energy_length energy_area)

@@ -59,7 +59,15 @@ struct DeformationSetup {
   DeformationWeights weights;
   std::vector<int> fixed;  ///< vertices held at their undeformed positions (sorted, unique)
   std::vector<DeformationConstraint> constraints;
-  SolverOptions solver;
+  /// The solver's defaults, except eps_F (2.47) = 1e-7: the preservation energies have a
+  /// non-zero minimum (conformal: 2 per unit area), and after the shape has settled, the
+  /// remaining drift along near-rigid modes lowers F by ~1e-9 relative per step for hundreds of
+  /// steps without visible change.
+  SolverOptions solver = [] {
+    SolverOptions options;
+    options.function_tolerance = 1e-7;
+    return options;
+  }();
   /// Iterative re-initialization (3.4): after a solve, the result becomes the reference of the
   /// preservation energies and the solve is repeated, this many extra times.
   int reinitializations = 0;

@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: MIT
+// End-to-end deformations with the build tree's energy plugins: constraints are met, hard
+// constraints hold exactly, the energy decreases, nothing is NaN, progress can cancel.
+#include "formwork/deformation.h"
+
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "formwork/error.h"
+#include "formwork/generators.h"
+#include "formwork/geometry.h"
+#include "formwork/plugin_loader.h"
+#include "formwork/selection.h"
+
+namespace formwork {
+namespace {
+
+const PluginRegistry& Plugins() {
+  static PluginRegistry registry;
+  static const bool loaded = [] {
+    const PluginLoadReport report = LoadPlugins(registry, {FORMWORK_PLUGIN_BUILD_DIR});
+    EXPECT_TRUE(report.failures.empty()) << report.FailureSummary();
+    return true;
+  }();
+  (void)loaded;
+  return registry;
+}
+
+// Thesis Fig. 3.3: a curve on a sphere shortened, the rest following.
+DeformationSetup EquatorSetup(double factor, SolverOptions::Minimizer minimizer) {
+  DeformationSetup setup;
+  setup.weights.conformal = 1.0;
+  setup.weights.areal = 1e-5;
+  setup.weights.position = 0.001;
+  DeformationConstraint length;
+  length.type = "length";
+  length.label = "equator";
+  length.factor = factor;
+  setup.constraints.push_back(length);
+  setup.solver.minimizer = minimizer;
+  setup.solver.max_iterations = 100;
+  return setup;
+}
+
+void ExpectEquatorShortened(SolverOptions::Minimizer minimizer, const char* name) {
+  const Mesh sphere = MakeIcosphere(1.0, 3);
+  DeformationSetup setup = EquatorSetup(0.75, minimizer);
+  setup.constraints[0].path = PlaneSection(sphere, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  const DeformationResult result = Deform(sphere, setup, Plugins());
+  const ConstraintOutcome& c = result.constraints.at(0);
+  std::cout << name << ": " << result.summary.termination << " after " << result.summary.iterations
+            << " iterations, " << result.summary.seconds << " s; length target " << c.target
+            << " initial " << c.initial << " achieved " << c.achieved << " relative error "
+            << c.relative_error << "\n";
+  EXPECT_TRUE(result.positions.allFinite());
+  EXPECT_LT(result.summary.final_cost, result.summary.initial_cost);
+  EXPECT_NEAR(c.initial, 2 * M_PI, 0.05);
+  EXPECT_NEAR(c.target, 0.75 * c.initial, 1e-12);
+  EXPECT_LT(c.relative_error, 0.02);
+  EXPECT_TRUE(result.summary.converged) << result.summary.termination;
+}
+
+TEST(Deformation, ShortensEquatorWithGaussNewton) {
+  ExpectEquatorShortened(SolverOptions::Minimizer::kGaussNewton, "gauss_newton");
+}
+
+TEST(Deformation, ShortensEquatorWithLevenbergMarquardt) {
+  ExpectEquatorShortened(SolverOptions::Minimizer::kLevenbergMarquardt, "levenberg_marquardt");
+}
+
+TEST(Deformation, HardPositionsHoldExactly) {
+  const Mesh grid = MakePlaneGrid(1.0, 1.0, 12, 12);
+  DeformationSetup setup;
+  setup.fixed = SelectVerticesInBox(grid, Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(0.01, 2, 1));
+  DeformationConstraint handle;
+  handle.type = "position";
+  handle.label = "handle";
+  handle.vertices = SelectVerticesInBox(grid, Eigen::Vector3d(0.99, -1, -1), Eigen::Vector3d(2, 2, 1));
+  handle.translate = Eigen::Vector3d(0, 0, 0.3);
+  setup.constraints.push_back(handle);
+  const DeformationResult result = Deform(grid, setup, Plugins());
+  const Positions rest = grid.positions();
+  for (int v : setup.fixed) EXPECT_EQ(result.positions.row(v), rest.row(v));
+  for (int v : handle.vertices) {
+    EXPECT_EQ(result.positions.row(v), rest.row(v) + handle.translate.transpose());
+  }
+  EXPECT_EQ(result.constraints.at(0).relative_error, 0.0);
+  // The free vertices in between follow smoothly: strictly between the two heights.
+  const int middle = SelectVerticesInBox(grid, Eigen::Vector3d(0.49, 0.49, -1), Eigen::Vector3d(0.51, 0.51, 1)).at(0);
+  EXPECT_GT(result.positions(middle, 2), 0.0);
+  EXPECT_LT(result.positions(middle, 2), 0.3);
+  std::cout << "middle vertex height " << result.positions(middle, 2) << ", " << result.summary.iterations
+            << " iterations (" << result.summary.termination << ")\n";
+}
+
+TEST(Deformation, CancelsFromTheCallbackWithAFinitePoint) {
+  const Mesh sphere = MakeIcosphere(1.0, 3);
+  DeformationSetup setup = EquatorSetup(0.5, SolverOptions::Minimizer::kGaussNewton);
+  setup.constraints[0].path = PlaneSection(sphere, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  int calls = 0;
+  setup.solver.callback = [&calls](const IterationReport&) { return ++calls < 3; };
+  const DeformationResult result = Deform(sphere, setup, Plugins());
+  EXPECT_EQ(result.summary.termination, "cancelled");
+  EXPECT_EQ(calls, 3);
+  EXPECT_TRUE(result.positions.allFinite());
+}
+
+TEST(Deformation, NamesAMissingEnergyBlock) {
+  const PluginRegistry empty;
+  DeformationSetup setup;
+  try {
+    Deform(MakeIcosphere(1.0, 1), setup, empty);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("needs the energy block 'energy.conformal'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Deformation, ReportHasTheIssuesKeys) {
+  const Mesh sphere = MakeIcosphere(1.0, 2);
+  DeformationSetup setup = EquatorSetup(0.9, SolverOptions::Minimizer::kGaussNewton);
+  setup.constraints[0].path = PlaneSection(sphere, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  const nlohmann::json report = Deform(sphere, setup, Plugins()).ToJson();
+  for (const char* key : {"converged", "iterations", "seconds", "minimizer", "constraints", "iterations_report"}) {
+    EXPECT_TRUE(report.contains(key)) << key;
+  }
+  const nlohmann::json& c = report["constraints"][0];
+  for (const char* key : {"type", "target", "initial", "achieved", "relative_error"}) {
+    EXPECT_TRUE(c.contains(key)) << key;
+  }
+  EXPECT_EQ(report["minimizer"], "gauss_newton");
+  EXPECT_TRUE(report["iterations_report"][1]["block_energies"].contains("energy.conformal"));
+}
+
+}  // namespace
+}  // namespace formwork
