@@ -28,7 +28,10 @@
 // reference mesh's area, l_qi the reference segment length (unprimed in 3.18) and w_i the
 // barycentric-weighted mean of the per-vertex weights of the segment's points (1 without).
 // Units: sqrt(A_M) l_qi kappa^2 is dimensionless, so the energy is scale invariant (3.3.3).
-// A residual depends on the one-rings of the (up to six) vertices of its two points.
+// A residual depends on the one-rings of the (up to six) vertices of its two points. Each
+// residual computes the vertex normals it needs itself: a path point's normals are shared by at
+// most its two segments, so this costs at most twice the work of a per-evaluation cache
+// (STYLE's EvaluationCallback) and keeps every cost function self-contained for Ceres' threads.
 #include <ceres/problem.h>
 
 #include <cmath>
