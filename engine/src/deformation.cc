@@ -134,12 +134,31 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
   const Positions undeformed = reference_in.positions();
   Positions position_targets = undeformed;
   std::vector<bool> hard(num_vertices, false);
-  for (int v : setup.fixed) hard.at(v) = true;
+  // Who set each hard vertex, so two hard constraints asking for different places are refused
+  // by name instead of one silently winning.
+  std::vector<const std::string*> hard_owner(num_vertices, nullptr);
+  static const std::string kFixed = "fixed";
+  for (int v : setup.fixed) {
+    if (v < 0 || v >= num_vertices) throw Error("fixed", fmt::format("vertex {} is out of range", v));
+    hard[v] = true;
+    hard_owner[v] = &kFixed;
+  }
   for (const DeformationConstraint& c : setup.constraints) {
     if (c.type != "position") continue;
     for (int v : c.vertices) {
-      position_targets.row(v) = undeformed.row(v) + c.translate.transpose();
-      if (!c.soft) hard.at(v) = true;
+      if (v < 0 || v >= num_vertices) throw Error(c.label, fmt::format("vertex {} is out of range", v));
+      const Eigen::RowVector3d target = undeformed.row(v) + c.translate.transpose();
+      if (!c.soft) {
+        if (hard[v] && (position_targets.row(v) - target).norm() > 0) {
+          throw Error(c.label, fmt::format("conflicting hard constraints: vertex {} is also held by {} "
+                                           "at another position", v, *hard_owner[v]));
+        }
+        hard[v] = true;
+        hard_owner[v] = &c.label;
+        position_targets.row(v) = target;
+      } else if (!hard[v]) {
+        position_targets.row(v) = target;
+      }
     }
   }
 

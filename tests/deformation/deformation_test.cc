@@ -106,6 +106,28 @@ TEST(Deformation, CancelsFromTheCallbackWithAFinitePoint) {
   EXPECT_TRUE(result.positions.allFinite());
 }
 
+TEST(Deformation, RefusesConflictingHardConstraints) {
+  const Mesh grid = MakePlaneGrid(1.0, 1.0, 4, 4);
+  DeformationSetup setup;
+  setup.fixed = {0, 1, 2};
+  DeformationConstraint handle;
+  handle.type = "position";
+  handle.label = "constraints[0] (position)";
+  handle.vertices = {2, 3};
+  handle.translate = Eigen::Vector3d(0, 0, 1);
+  setup.constraints.push_back(handle);
+  try {
+    Deform(grid, setup, Plugins());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "constraints[0] (position): conflicting hard constraints: vertex 2 "
+                                     "is also held by fixed at another position");
+  }
+  // Holding a fixed vertex where it is (no translation) is no conflict.
+  setup.constraints[0].translate.setZero();
+  EXPECT_NO_THROW(Deform(grid, setup, Plugins()));
+}
+
 TEST(Deformation, NamesAMissingEnergyBlock) {
   const PluginRegistry empty;
   DeformationSetup setup;
