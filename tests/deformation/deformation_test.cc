@@ -106,6 +106,51 @@ TEST(Deformation, CancelsFromTheCallbackWithAFinitePoint) {
   EXPECT_TRUE(result.positions.allFinite());
 }
 
+TEST(Deformation, ReinitializesThePreservationEnergies) {
+  // Section 3.4: re-solving with the result as the new reference lets a large edit proceed in
+  // rounds; each round must keep the constraint met and the positions finite.
+  const Mesh sphere = MakeIcosphere(1.0, 3);
+  DeformationSetup setup = EquatorSetup(0.6, SolverOptions::Minimizer::kGaussNewton);
+  setup.constraints[0].path = PlaneSection(sphere, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  setup.reinitializations = 2;
+  const DeformationResult result = Deform(sphere, setup, Plugins());
+  EXPECT_EQ(result.solves, 3);
+  EXPECT_TRUE(result.positions.allFinite());
+  EXPECT_LT(result.constraints.at(0).relative_error, 0.02);
+  // The target stays the one measured on the original mesh, not on a re-initialized one.
+  EXPECT_NEAR(result.constraints.at(0).target, 0.6 * result.constraints.at(0).initial, 1e-12);
+  std::cout << "re-initialized twice: length error " << result.constraints.at(0).relative_error << "\n";
+}
+
+TEST(Deformation, AdaptiveWeightsKeepAWeightedRegionStiffer) {
+  // 3.5: per-vertex weights on the preservation energies; a heavily weighted half deforms less.
+  const Mesh grid = MakePlaneGrid(2.0, 1.0, 20, 10);
+  DeformationSetup setup;
+  setup.fixed = SelectVerticesInBox(grid, Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(0.01, 2, 1));
+  DeformationConstraint handle;
+  handle.type = "position";
+  handle.label = "handle";
+  handle.vertices = SelectVerticesInBox(grid, Eigen::Vector3d(1.99, -1, -1), Eigen::Vector3d(3, 2, 1));
+  handle.translate = Eigen::Vector3d(0.5, 0, 0);  // stretch along x
+  setup.constraints.push_back(handle);
+  Eigen::VectorXd weights = Eigen::VectorXd::Ones(grid.num_vertices());
+  const Positions rest = grid.positions();
+  for (int v = 0; v < grid.num_vertices(); ++v) {
+    if (rest(v, 0) < 1.0) weights[v] = 100.0;  // the left half is precious
+  }
+  setup.weights.vertex_weights = weights;
+  const DeformationResult result = Deform(grid, setup, Plugins());
+  ASSERT_TRUE(result.positions.allFinite());
+  // Stretch of each half: how far its right edge moved relative to its left edge along x.
+  auto x_at = [&](double x0) {
+    const int v = SelectVerticesInBox(grid, Eigen::Vector3d(x0 - 0.01, 0.49, -1), Eigen::Vector3d(x0 + 0.01, 0.51, 1)).at(0);
+    return result.positions(v, 0);
+  };
+  const double left = x_at(1.0) - x_at(0.0), right = x_at(2.0) - x_at(1.0);
+  std::cout << "stretched lengths: weighted half " << left << ", unweighted half " << right << "\n";
+  EXPECT_LT(left - 1.0, 0.5 * (right - 1.0));
+}
+
 TEST(Deformation, RefusesConflictingHardConstraints) {
   const Mesh grid = MakePlaneGrid(1.0, 1.0, 4, 4);
   DeformationSetup setup;
