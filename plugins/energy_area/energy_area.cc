@@ -16,7 +16,7 @@
 #include <cmath>
 #include <memory>
 
-#include "../constraint_support/constraint_support.h"
+#include "formwork/constraint_support.h"
 #include "formwork/energy_block.h"
 #include "formwork/error.h"
 #include "formwork/plugin_api.h"

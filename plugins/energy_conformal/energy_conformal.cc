@@ -17,6 +17,7 @@
 #include "angle_cost.h"
 #include "cotangent_cost.h"
 #include "formwork/energy_block.h"
+#include "formwork/energy_support.h"
 #include "formwork/error.h"
 #include "formwork/geometry.h"
 #include "formwork/plugin_api.h"
@@ -39,31 +40,6 @@ Form ParseForm(const std::string& name) {
                        "' (expected incircle, cotangent or angle)");
 }
 
-// The optional per-vertex weights (adaptive weights) must be #V finite values >= 0. Checked
-// before any residual is added, so a bad input leaves the problem untouched.
-void CheckVertexWeights(const EnergyContext& context, int num_vertices) {
-  if (!context.vertex_weights) return;
-  const Eigen::VectorXd& weights = *context.vertex_weights;
-  if (weights.size() != num_vertices) {
-    throw Error(kId, std::to_string(weights.size()) + " per-vertex weights for " +
-                         std::to_string(num_vertices) + " vertices");
-  }
-  for (int v = 0; v < num_vertices; ++v) {
-    if (!(weights[v] >= 0) || !std::isfinite(weights[v])) {
-      throw Error(kId, "per-vertex weight " + std::to_string(weights[v]) + " of vertex " +
-                           std::to_string(v) + " is not a finite value >= 0");
-    }
-  }
-}
-
-// A per-face term uses the mean of its three vertex weights (the EnergyContext contract); 1
-// without per-vertex weights.
-double FaceVertexWeight(const EnergyContext& context, const FaceIndices& faces, int f) {
-  if (!context.vertex_weights) return 1.0;
-  const Eigen::VectorXd& weights = *context.vertex_weights;
-  return (weights[faces(f, 0)] + weights[faces(f, 1)] + weights[faces(f, 2)]) / 3.0;
-}
-
 class ConformalEnergy final : public EnergyBlock {
  public:
   ConformalEnergy(Form form, double weight) : form_(form), weight_(weight) {}
@@ -79,7 +55,7 @@ class ConformalEnergy final : public EnergyBlock {
       throw Error(kId, "the reference mesh has no area (total face area " +
                            std::to_string(total_area) + ")");
     }
-    CheckVertexWeights(context, reference.num_vertices());
+    CheckVertexWeights(kId, context, reference.num_vertices());
     if (weight_ == 0) return 0;  // a zero weight contributes nothing; skip the blocks entirely
     const Positions rest = reference.positions();
     const FaceIndices faces = reference.faces();

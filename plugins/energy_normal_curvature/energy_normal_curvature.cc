@@ -38,7 +38,7 @@
 #include <memory>
 #include <vector>
 
-#include "../constraint_support/constraint_support.h"
+#include "formwork/constraint_support.h"
 #include "formwork/energy_block.h"
 #include "formwork/error.h"
 #include "formwork/plugin_api.h"

@@ -2,8 +2,8 @@
 // Shared, header-only support for the constraint energy plugins (energy.length, energy.area,
 // energy.normal_curvature, energy.path_curvature, energy.triangle_metric): context checks,
 // local numbering of the vertices one residual depends on, and surface-point stencils.
-// This folder has no CMakeLists.txt, so it is not a plugin; each plugin compiles these inline
-// functions into its own module (plugins share no code at run time).
+// Inline, so plugins built outside the source tree can use it with nothing but the engine's
+// headers.
 #pragma once
 
 #include <ceres/dynamic_cost_function.h>
