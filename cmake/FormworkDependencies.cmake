@@ -46,3 +46,11 @@ endif()
 if(FORMWORK_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
 endif()
+
+# FLANN 1.9 is header-only; its .pc file drags in HDF5 and MPI, so only its headers are found
+# and LZ4 (which its serialization headers include) is linked through pkg-config.
+find_path(FORMWORK_FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+add_library(formwork_flann INTERFACE)
+target_include_directories(formwork_flann SYSTEM INTERFACE ${FORMWORK_FLANN_INCLUDE_DIR})
+target_link_libraries(formwork_flann INTERFACE PkgConfig::LZ4)
