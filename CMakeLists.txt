@@ -36,6 +36,10 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(plugins)
+# The VTK plot library comes before the CLI, which links it when it exists.
+if(FORMWORK_BUILD_GUI)
+  add_subdirectory(render)
+endif()
 add_subdirectory(cli)
 if(FORMWORK_BUILD_PYTHON)
   add_subdirectory(scripting)

@@ -1,6 +1,12 @@
 # SPDX-License-Identifier: MIT
 # The `formwork` command-line tool: one file per subcommand.
-add_executable(formwork main.cc info_command.cc plugins_command.cc deform_command.cc)
+add_executable(formwork main.cc info_command.cc plugins_command.cc deform_command.cc
+                        curvature_command.cc)
 target_link_libraries(formwork PRIVATE formwork_engine CLI11::CLI11)
+# `curvature --render/--histogram` use the VTK plots when they are built (with the GUI).
+if(TARGET formwork_render)
+  target_link_libraries(formwork PRIVATE formwork_render)
+  target_compile_definitions(formwork PRIVATE FORMWORK_HAVE_RENDER)
+endif()
 set_target_properties(formwork PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
 install(TARGETS formwork RUNTIME DESTINATION bin)

@@ -22,5 +22,6 @@ using Runner = std::function<int()>;
 Runner AddInfoCommand(CLI::App& app);
 Runner AddPluginsCommand(CLI::App& app);
 Runner AddDeformCommand(CLI::App& app);
+Runner AddCurvatureCommand(CLI::App& app);
 
 }  // namespace formwork::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add(AddInfoCommand(app));
   add(AddPluginsCommand(app));
   add(AddDeformCommand(app));
+  add(AddCurvatureCommand(app));
 
   try {
     app.parse(argc, argv);
