@@ -19,4 +19,5 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindGenerators(m);
   fp::BindPlugins(m);
   fp::BindDeformation(m);
+  fp::BindCurvature(m);
 }

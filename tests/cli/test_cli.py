@@ -199,3 +199,81 @@ def test_deform_bad_constraints_fail_in_one_line(tmp_path):
         assert message in result.stderr, result.stderr
         assert len(result.stderr.strip().splitlines()) == 1, result.stderr
         assert not (tmp_path / "out.off").exists()
+
+
+def test_curvature_json_and_export_on_fandisk(tmp_path):
+    mesh = MESHES / "fandisk.off"
+    before = mesh.read_bytes()
+    csv = tmp_path / "fandisk_curvature.csv"
+    result = run("curvature", mesh, "--scale", "2", "--json", "--export", csv)
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report["vertices"] == 6475
+    assert report["scale"] == 2 and report["neighbourhood"] == "ball"
+    assert report["radius"] == pytest.approx(2 * report["one_ring_radius"])
+    for name in ("kappa1", "kappa2", "mean", "gaussian"):
+        s = report[name]
+        assert s["count"] == 6475
+        assert s["min"] <= s["p01"] <= s["p05"] <= s["p25"] <= s["p50"] <= s["p75"] <= s["p95"] \
+            <= s["p99"] <= s["max"], s
+        assert all(math.isfinite(v) for v in s.values())
+    # kappa1 >= kappa2 at every vertex, so their order statistics are ordered too.
+    assert report["kappa1"]["p50"] >= report["kappa2"]["p50"]
+    # fandisk is a closed machine part: no boundary, no isolated vertices; its sharp convex
+    # and concave edges make kappa1 large positive and kappa2 large negative somewhere.
+    assert report["flags"]["boundary"] == 0 and report["flags"]["isolated"] == 0
+    assert report["kappa1"]["max"] > 10 and report["kappa2"]["min"] < -10
+    assert report["outputs"]["export"] == str(csv)
+    lines = csv.read_text().splitlines()
+    assert lines[0] == "vertex,x,y,z,kappa1,kappa2,mean,gaussian,flags"
+    assert len(lines) == 6476
+    rows = [line.split(",") for line in lines[1:]]
+    kappa2 = sorted(float(r[5]) for r in rows)
+    assert kappa2[0] == pytest.approx(report["kappa2"]["min"], rel=1e-12)
+    for r in rows[:200]:
+        k1, k2, h, k = map(float, r[4:8])
+        assert k1 >= k2 and h == pytest.approx((k1 + k2) / 2) and k == pytest.approx(k1 * k2)
+    # PLY export lists the attributes in its header.
+    ply = tmp_path / "fandisk_curvature.ply"
+    assert run("curvature", mesh, "--export", ply, "--json").returncode == 0
+    header = ply.read_bytes().split(b"end_header")[0].decode()
+    for name in ("kappa1", "kappa2", "mean", "gaussian", "flags"):
+        assert f" {name}\n" in header, header
+    # Outputs are never silently replaced, and the input never, and the input is untouched.
+    again = run("curvature", mesh, "--export", csv)
+    assert again.returncode == 1 and "refusing to overwrite" in again.stderr
+    assert len(again.stderr.strip().splitlines()) == 1
+    copy = tmp_path / "copy.ply"
+    copy.write_bytes(ply.read_bytes())
+    into_input = run("curvature", copy, "--export", copy, "--overwrite")
+    assert into_input.returncode == 1 and "is the input mesh" in into_input.stderr
+    assert mesh.read_bytes() == before
+
+
+def test_curvature_text_and_bad_options(tmp_path):
+    mesh = MESHES / "fandisk.off"
+    text = run("curvature", mesh)
+    assert text.returncode == 0, text.stderr
+    assert "6475 vertices, scale 0 (barycentric)" in text.stdout
+    assert "kappa2" in text.stdout and "flags: boundary 0, isolated 0" in text.stdout
+    for args, message in ((["--scale", "-1"], "--scale"),
+                          (["--quantity", "curl"], "--quantity"),
+                          (["--neighbourhood", "sphere"], "--neighbourhood")):
+        result = run("curvature", mesh, *args)
+        assert result.returncode == 2, (args, result.stderr)
+        assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    bad = run("curvature", mesh, "--export", tmp_path / "field.txt")
+    assert bad.returncode == 1 and "field.txt" in bad.stderr and ".csv" in bad.stderr
+    size = run("curvature", mesh, "--size", "12x", "--render", tmp_path / "r.png")
+    assert size.returncode == 1 and "--size" in size.stderr
+
+
+def test_curvature_render_without_display_fails_in_one_line(tmp_path):
+    environment = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    png = tmp_path / "render.png"
+    result = subprocess.run([CLI, "curvature", str(MESHES / "fandisk.off"), "--render", str(png)],
+                            capture_output=True, text=True, timeout=120, env=environment)
+    assert result.returncode == 1, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+    assert "xvfb-run" in result.stderr or "built without rendering" in result.stderr
+    assert not png.exists()

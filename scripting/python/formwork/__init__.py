@@ -12,6 +12,7 @@ The same engine calls the CLI and the GUI make, on numpy arrays:
   ``surface_area``) and topology (``boundary_loops``, ``connected_components``, ``genus``).
 - Fixture meshes with known geometry: ``icosphere``, ``uv_sphere``, ``cylinder``, ``torus``,
   ``plane_grid``, ``surface_of_revolution``.
+- Curvature: ``curvature`` (principal, mean and Gaussian curvature per vertex at a scale).
 - Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
   ``panel_type``.
 
@@ -68,6 +69,8 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     plugins,
     # deformation
     deform,
+    # curvature field
+    curvature,
 )
 
 __all__ = [
@@ -79,6 +82,7 @@ __all__ = [
     "cylinder", "icosphere", "plane_grid", "surface_of_revolution", "torus", "uv_sphere",
     "energy_block", "energy_blocks", "load_plugins", "panel_type", "panel_types", "plugins",
     "deform",
+    "curvature",
 ]
 
 # Show the public names in reprs, help() and tracebacks (formwork.Mesh, not
