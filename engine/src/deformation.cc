@@ -201,6 +201,17 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
                     position_targets.data());
         continue;
       }
+      if (c.type == "curvature") {
+        // Curvature-domain processing (3.6): the targets kappa-hat are the manipulated property,
+        // so they stay as given in every round while the metric energies are re-initialized
+        // (3.4). Its outcome is the score sigma (3.23), which the caller computes.
+        ParameterValues parameters = WeightParameter(c.weight);
+        parameters["scale"] = c.scale;
+        EnergySelection selection;
+        selection.targets_per_element = &c.element_targets;
+        builder.Add(c.label, builder.Create("energy.curvature", parameters, c.label), selection);
+        continue;
+      }
       ScalarConstraint s;
       s.spec = &c;
       s.block = builder.Create(BlockIdOf(c.type), WeightParameter(c.weight), c.label);
@@ -231,6 +242,7 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
       if (hard[v]) builder.SetConstant(v);
     }
     result.summary = Solve(builder.problem(), setup.solver, builder.Groups());
+    result.total_iterations += result.summary.iterations;
     if (!x.allFinite()) {
       // Solve guarantees a finite iterate; this guards the contract of DeformationResult.
       throw Error("deform", "the solver returned non-finite positions");

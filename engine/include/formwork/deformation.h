@@ -33,6 +33,7 @@ struct DeformationResult {
   Positions positions;  ///< `#V x 3`, always finite
   SolverSummary summary;  ///< of the last solve (with re-initializations: of the last round)
   int solves = 1;         ///< 1 + re-initializations performed
+  int total_iterations = 0;  ///< iterations summed over all solves
   std::vector<ConstraintOutcome> constraints;
 
   /// The report of `formwork deform --report`: converged, iterations, seconds, minimizer,

@@ -33,7 +33,9 @@ struct DeformationWeights {
 
 /// One constraint of the constraints list.
 struct DeformationConstraint {
-  /// "length", "area", "normal_curvature", "path_curvature", "position", "triangle_metric".
+  /// "length", "area", "normal_curvature", "path_curvature", "position", "triangle_metric",
+  /// "curvature" (per-vertex principal-curvature targets of curvature-domain processing, 3.6;
+  /// built by curvature_processing.h, not read from constraints files).
   std::string type;
   /// Where it came from, for messages and reports: "constraints[2] (area)".
   std::string label;
@@ -49,8 +51,12 @@ struct DeformationConstraint {
   /// Position constraints: false (default) fixes the moved vertices (hard, 3.3.2); true makes
   /// them the soft energy 3.19.
   bool soft = false;
-  /// triangle_metric: per-face targets (layout of energy.triangle_metric).
+  /// triangle_metric: per-face targets (layout of energy.triangle_metric); curvature: `2 #V`
+  /// targets, kappa1 and kappa2 interleaved (layout of energy.curvature).
   Eigen::VectorXd element_targets;
+  /// curvature: radius of the region B in mean edge lengths of the reference (energy.curvature's
+  /// "scale"); 0 is the barycentric region.
+  double scale = 0;
   /// The weight k of this constraint's energy; unset means the energy block's default.
   std::optional<double> weight;
 };

@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: MIT
+// Filters in the curvature domain (thesis 3.6, Figs. 3.19 to 3.24): per-vertex target principal
+// curvatures (kappa-hat_1, kappa-hat_2) computed from a mesh's curvatures by a list of filters,
+// each optionally restricted to a vertex region, and the curvature filters file that describes
+// them (the `formwork curvature --filters` JSON). The targets are reconstructed into a surface
+// by curvature_processing.h.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "formwork/mesh.h"
+#include "formwork/solver.h"
+
+namespace formwork {
+
+/// Per-vertex principal curvature targets, 1/length.
+struct CurvatureTargets {
+  Eigen::VectorXd kappa1;  ///< `#V`, the larger target
+  Eigen::VectorXd kappa2;  ///< `#V`, the smaller target
+  /// `2 #V` interleaved (kappa1, kappa2) per vertex, the layout of energy.curvature's
+  /// selection.targets_per_element.
+  Eigen::VectorXd Interleaved() const;
+};
+
+/// One filter of the list. Which fields count depends on `type`:
+/// - "scale": kappa_j -> factor_j kappa_j (`kappa1`, `kappa2`, default 1), e.g. kappa1 -> 2 kappa1.
+/// - "constant": kappa_j -> value_j for the values given (`kappa1`, `kappa2`), e.g. kappa2 -> 0.
+/// - "negate": kappa_j -> -kappa_j for j in `negate1`, `negate2`, e.g. kappa2 -> -kappa2.
+/// - "clamp": both curvatures clamped to [`min`, `max`]; a missing bound is infinite, so
+///   {min: -5} is the one-sided clamp [-5, inf] of Fig. 3.23.
+/// - "cross_scale": the input mesh's curvatures at the scale `radius` (multiples of the average
+///   one-ring radius; the thesis uses 4) become the targets (Fig. 3.21). Reads the mesh, not the
+///   targets of the filters before it.
+/// - "enhance": feature enhancement (Fig. 3.21): the principal curvature of larger absolute
+///   value, kappa_a, is increased in magnitude by `amount` times the difference of the absolute
+///   values: kappa_a -> kappa_a + sign(kappa_a) amount (|kappa_a| - |kappa_b|). Enhances convex
+///   ridges and concave valleys alike; umbilic points are unchanged.
+/// - "bilateral": eq. (3.22), `steps` times: each target becomes the average of the targets of
+///   the vertices within 2 `sigma_spatial` (connected through the ball, as the curvature regions
+///   B), weighted by a spatial Gaussian phi_c of the distance with deviation `sigma_spatial`
+///   (multiples of the average one-ring radius) and a range Gaussian phi_s of the curvature
+///   difference with deviation `sigma_curvature` (1/length), for kappa1 and kappa2 separately.
+struct CurvatureFilter {
+  std::string type;
+  std::string label;  ///< for messages: "filters[2] (clamp)"
+  /// Vertices the filter changes; empty means all. Filters that average (bilateral) read every
+  /// vertex's targets but write only the region.
+  std::vector<int> region;
+  bool restricted = false;  ///< a region was given (an empty given region changes nothing)
+  double kappa1 = 1, kappa2 = 1;                  ///< scale factors
+  std::optional<double> value1, value2;           ///< constant values
+  bool negate1 = false, negate2 = false;          ///< negate
+  std::optional<double> min, max;                 ///< clamp bounds
+  double radius = 4;                              ///< cross_scale, one-ring radii
+  double amount = 0.5;                            ///< enhance
+  double sigma_spatial = 2, sigma_curvature = 0.5;  ///< bilateral
+  int steps = 1;                                  ///< bilateral
+};
+
+/// One target layer: targets at one scale of the curvature energy. Several layers are the
+/// multi-scale targets of Fig. 3.22 (b), one curvature energy each.
+struct CurvatureLayer {
+  /// Scale of the region B in multiples of the average one-ring radius; 0 is the barycentric
+  /// region (the smallest scale).
+  double radius = 0;
+  double weight = 1;  ///< k_pc of this layer's curvature energy
+  std::vector<CurvatureFilter> filters;
+};
+
+/// What a curvature filters file asks for: the layers, fixed vertices, weights, solver.
+struct CurvatureProcessingSpec {
+  std::vector<CurvatureLayer> layers;  ///< at least one
+  std::vector<int> fixed;              ///< vertices held in place (sorted, unique)
+  double conformal = 1.0;  ///< k_conf, dominant (3.6)
+  /// k_areal, very small (3.6: "a very small optimization weight k_areal for all our examples").
+  double areal = 1e-4;
+  /// k_pos of soft positions of all vertices (3.19). Unset: 0 when vertices are fixed, else
+  /// 1e-3 against rigid drift (3.6: "fixed ... or soft position constraints ... small weight").
+  std::optional<double> position;
+  /// Extra solves with the metric energies re-initialized on the result (3.4); the curvature
+  /// targets stay.
+  int reinitializations = 2;
+  SolverOptions solver = [] {
+    SolverOptions options;
+    options.function_tolerance = 1e-7;
+    options.max_iterations = 50;
+    return options;
+  }();
+};
+
+/// The average one-ring radius of a mesh: the mean over vertices with neighbours of the mean
+/// distance to their one-ring neighbours. The unit of filter radii and spatial sigmas.
+double MeanOneRingRadius(const Mesh& mesh);
+
+/// The input mesh's principal curvatures at scale `radius` (multiples of the average one-ring
+/// radius, 0 = barycentric) as targets: the start of each layer's filter list.
+CurvatureTargets MeshCurvatureTargets(const Mesh& mesh, double radius);
+
+/// Applies one filter to `targets` (both `#V`) in place; `mesh` is the input mesh (positions
+/// for bilateral distances, curvatures for cross_scale). Throws formwork::Error naming
+/// `filter.label` for an unknown type or out-of-range vertex. Targets are left as the filter
+/// makes them (kappa1 may drop below kappa2); `ApplyCurvatureFilters` orders them at the end.
+void ApplyCurvatureFilter(const Mesh& mesh, const CurvatureFilter& filter, CurvatureTargets& targets);
+
+/// Runs `filters` in order on `start` and then orders each vertex's pair so that
+/// kappa1 >= kappa2: the energy matches the larger achieved curvature with kappa-hat_1, and a
+/// pair is realizable only in that order (kappa2 -> -kappa2 on a saddle swaps them).
+CurvatureTargets ApplyCurvatureFilters(const Mesh& mesh, const std::vector<CurvatureFilter>& filters,
+                                       CurvatureTargets start);
+
+/// The targets of one layer: MeshCurvatureTargets at the layer's radius, then its filters.
+CurvatureTargets LayerTargets(const Mesh& mesh, const CurvatureLayer& layer);
+
+/// Builds a spec from a curvature filters document:
+/// {"fixed": [vertex selectors], "filters": [filters], "scales": [{"radius", "weight",
+/// "filters"}], "weights": {"conformal", "areal", "curvature", "position"}, "solver":
+/// {"max_iterations", "function_tolerance", "reinitializations", "threads"}, "description"}.
+/// "filters" is the barycentric layer (weight weights.curvature, default 1); each "scales"
+/// entry one more layer. A filter is {"type", "region": vertex selector, ...its parameters}.
+/// Throws formwork::Error with one line naming `source`, the entry ("filters[1] (scale).kappa1")
+/// and the problem: unknown keys or types, wrong value types, empty regions, no layer.
+CurvatureProcessingSpec ParseCurvatureProcessingSpec(const nlohmann::json& document, const Mesh& mesh,
+                                                     const std::string& source);
+
+/// Reads and parses a filters file; JSON syntax errors name the line.
+CurvatureProcessingSpec ReadCurvatureProcessingSpec(const std::string& path, const Mesh& mesh);
+
+}  // namespace formwork

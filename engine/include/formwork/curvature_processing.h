@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// Curvature-domain shape processing (thesis 3.6, Fig. 3.19): target principal curvatures from
+// filters (curvature_filter.h) are reconstructed into a surface by the deformation pipeline with
+// the principal-curvature energy (3.12) towards the targets, a dominant conformal energy, a very
+// small areal weight, fixed vertices or weak soft positions, and the iterative metric
+// re-initialization of 3.4; the score sigma (3.23) says how well the targets were met.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "formwork/curvature_filter.h"
+#include "formwork/deformation.h"
+#include "formwork/mesh.h"
+#include "formwork/plugin_registry.h"
+
+namespace formwork {
+
+/// The score of eq. (3.23):
+///   sigma = 1 - sum_i A_vi |kappa-hat_i - kappa'_i|^2 / sum_i A_vi |kappa-hat_i - kappa_i|^2,
+/// with |.|^2 over both principal curvatures, kappa the original model's and kappa' the result's
+/// curvatures, A_vi the barycentric areas of the original model. 1 means the targets are met; 0
+/// that the result is as far from them as the original; negative, farther. Scale and sampling
+/// invariant. If the targets equal the original curvatures (an empty denominator) sigma is 1
+/// when the result also matches them, else -inf. All vectors `#V`.
+double CurvatureScore(const Eigen::VectorXd& areas, const CurvatureTargets& targets,
+                      const CurvatureTargets& original, const CurvatureTargets& achieved);
+
+/// Summary statistics of a per-vertex quantity, area-weighted where it matters.
+struct CurvatureStatistics {
+  double min = 0, max = 0, mean = 0;  ///< mean weighted by A_vi
+  double rms = 0;                     ///< sqrt(sum A_vi x^2 / sum A_vi)
+  nlohmann::json ToJson() const;
+};
+CurvatureStatistics ComputeCurvatureStatistics(const Eigen::VectorXd& values, const Eigen::VectorXd& areas);
+
+/// How one target layer came out.
+struct CurvatureLayerOutcome {
+  double radius = 0;  ///< one-ring radii
+  double weight = 1;
+  double sigma = 0;   ///< eq. (3.23) for this layer
+  CurvatureTargets original, targets, achieved;  ///< at this layer's scale
+  /// kappa1 and kappa2 statistics of each; error = |kappa-hat - kappa'| per vertex over both.
+  CurvatureStatistics original1, original2, target1, target2, achieved1, achieved2, error;
+};
+
+struct CurvatureProcessingResult {
+  Mesh mesh;  ///< the reconstructed surface (connectivity of the input)
+  /// Eq. (3.23) over all layers together (sums of numerators and denominators): equal to the
+  /// one layer's sigma in single-scale processing.
+  double sigma = 0;
+  std::vector<CurvatureLayerOutcome> layers;
+  DeformationResult deformation;
+  int iterations = 0;     ///< Gauss-Newton iterations over all solves
+  double seconds = 0;     ///< wall time of the whole processing (targets, solves, scoring)
+  double solve_seconds = 0;  ///< of the solves alone
+  int num_vertices = 0, num_fixed = 0;
+
+  /// The report of `formwork curvature --report`: sigma, iterations, seconds, solve_seconds,
+  /// solves, converged, termination, vertices, fixed, layers [{radius, weight, sigma, original,
+  /// target, achieved: {kappa1, kappa2: {min, max, mean, rms}}, error}], final_cost.
+  nlohmann::json ToJson() const;
+};
+
+/// The DeformationSetup `ProcessCurvature` solves: one "curvature" constraint per layer (its
+/// targets interleaved), weights conformal / areal / position of `spec`, fixed vertices,
+/// reinitializations and solver options. `targets` holds one entry per layer.
+DeformationSetup CurvatureDeformationSetup(const Mesh& mesh, const CurvatureProcessingSpec& spec,
+                                           const std::vector<CurvatureTargets>& targets);
+
+/// Computes each layer's targets on `mesh`, reconstructs, and scores. Energy blocks come from
+/// `registry` (energy.curvature, energy.conformal, energy.areal, energy.position). Throws
+/// formwork::Error if a block is missing or the spec has no layer.
+CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProcessingSpec& spec,
+                                           const PluginRegistry& registry);
+
+}  // namespace formwork

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: MIT
+// Curvature-domain processing (thesis 3.6): targets -> DeformationSetup -> Deform -> sigma (3.23).
+#include "formwork/curvature_processing.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "formwork/curvature_tensor.h"
+#include "formwork/error.h"
+#include "formwork/geometry.h"
+
+namespace formwork {
+
+namespace {
+
+// Numerator or denominator of (3.23): sum_i A_vi [(a1 - b1)^2 + (a2 - b2)^2].
+double WeightedSquaredDistance(const Eigen::VectorXd& areas, const CurvatureTargets& a, const CurvatureTargets& b) {
+  return (areas.array() * ((a.kappa1 - b.kappa1).array().square() + (a.kappa2 - b.kappa2).array().square())).sum();
+}
+
+// Radius of B in the mesh's length units for a layer radius in one-ring radii.
+double AbsoluteRadius(const Mesh& mesh, double radius) { return radius * MeanOneRingRadius(mesh); }
+
+CurvatureTargets CurvaturesAt(const Mesh& mesh, double absolute_radius) {
+  CurvatureOptions options;
+  options.radius = absolute_radius;
+  const PrincipalCurvatureField field = EstimatePrincipalCurvatures(mesh, options);
+  return {field.kappa1, field.kappa2};
+}
+
+}  // namespace
+
+double CurvatureScore(const Eigen::VectorXd& areas, const CurvatureTargets& targets,
+                      const CurvatureTargets& original, const CurvatureTargets& achieved) {
+  const double remaining = WeightedSquaredDistance(areas, targets, achieved);
+  const double initial = WeightedSquaredDistance(areas, targets, original);
+  if (initial > 0) return 1.0 - remaining / initial;
+  return remaining > 0 ? -std::numeric_limits<double>::infinity() : 1.0;
+}
+
+CurvatureStatistics ComputeCurvatureStatistics(const Eigen::VectorXd& values, const Eigen::VectorXd& areas) {
+  CurvatureStatistics s;
+  if (values.size() == 0) return s;
+  s.min = values.minCoeff();
+  s.max = values.maxCoeff();
+  const double total = areas.sum();
+  if (total > 0) {
+    s.mean = (areas.array() * values.array()).sum() / total;
+    s.rms = std::sqrt((areas.array() * values.array().square()).sum() / total);
+  }
+  return s;
+}
+
+nlohmann::json CurvatureStatistics::ToJson() const {
+  return {{"min", min}, {"max", max}, {"mean", mean}, {"rms", rms}};
+}
+
+DeformationSetup CurvatureDeformationSetup(const Mesh& mesh, const CurvatureProcessingSpec& spec,
+                                           const std::vector<CurvatureTargets>& targets) {
+  if (spec.layers.empty()) throw Error("curvature processing", "no target layer");
+  if (targets.size() != spec.layers.size()) {
+    throw Error("curvature processing", fmt::format("{} target sets for {} layers", targets.size(), spec.layers.size()));
+  }
+  DeformationSetup setup;
+  setup.weights.conformal = spec.conformal;
+  setup.weights.areal = spec.areal;
+  // The preservation energy of curvature stays off: the curvature terms are the targets.
+  setup.weights.curvature = 0;
+  // Surface energies are invariant under rigid motions (3.6): without fixed vertices, weak soft
+  // positions keep the solution from drifting.
+  setup.weights.position = spec.position.value_or(spec.fixed.empty() ? 1e-3 : 0.0);
+  setup.fixed = spec.fixed;
+  setup.solver = spec.solver;
+  setup.reinitializations = spec.reinitializations;
+  // energy.curvature measures its radius in mean edge lengths; layers in one-ring radii.
+  const double edge = AverageEdgeLength(mesh);
+  for (size_t k = 0; k < spec.layers.size(); ++k) {
+    const CurvatureLayer& layer = spec.layers[k];
+    DeformationConstraint c;
+    c.type = "curvature";
+    c.label = fmt::format("curvature targets at scale {}", layer.radius);
+    c.element_targets = targets[k].Interleaved();
+    c.scale = edge > 0 ? AbsoluteRadius(mesh, layer.radius) / edge : 0.0;
+    c.weight = layer.weight;
+    setup.constraints.push_back(std::move(c));
+  }
+  return setup;
+}
+
+CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProcessingSpec& spec,
+                                           const PluginRegistry& registry) {
+  const auto start = std::chrono::steady_clock::now();
+  if (spec.layers.empty()) throw Error("curvature processing", "no target layer");
+  CurvatureProcessingResult result;
+  result.num_vertices = mesh.num_vertices();
+  result.num_fixed = static_cast<int>(spec.fixed.size());
+  std::vector<CurvatureTargets> targets;
+  std::vector<CurvatureTargets> originals;
+  for (const CurvatureLayer& layer : spec.layers) {
+    originals.push_back(CurvaturesAt(mesh, AbsoluteRadius(mesh, layer.radius)));
+    targets.push_back(ApplyCurvatureFilters(mesh, layer.filters, originals.back()));
+  }
+  const DeformationSetup setup = CurvatureDeformationSetup(mesh, spec, targets);
+  const auto solve_start = std::chrono::steady_clock::now();
+  result.deformation = Deform(mesh, setup, registry);
+  result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count();
+  result.mesh = mesh;
+  result.mesh.SetPositions(result.deformation.positions);
+  result.iterations = result.deformation.total_iterations;
+
+  // A_vi of (3.23) are the original model's barycentric areas, as in E_pc (3.12).
+  const Eigen::VectorXd areas = BarycentricVertexAreas(mesh);
+  double remaining = 0, initial = 0;
+  for (size_t k = 0; k < spec.layers.size(); ++k) {
+    CurvatureLayerOutcome o;
+    o.radius = spec.layers[k].radius;
+    o.weight = spec.layers[k].weight;
+    o.original = originals[k];
+    o.targets = targets[k];
+    o.achieved = CurvaturesAt(result.mesh, AbsoluteRadius(mesh, o.radius));
+    o.sigma = CurvatureScore(areas, o.targets, o.original, o.achieved);
+    remaining += WeightedSquaredDistance(areas, o.targets, o.achieved);
+    initial += WeightedSquaredDistance(areas, o.targets, o.original);
+    o.original1 = ComputeCurvatureStatistics(o.original.kappa1, areas);
+    o.original2 = ComputeCurvatureStatistics(o.original.kappa2, areas);
+    o.target1 = ComputeCurvatureStatistics(o.targets.kappa1, areas);
+    o.target2 = ComputeCurvatureStatistics(o.targets.kappa2, areas);
+    o.achieved1 = ComputeCurvatureStatistics(o.achieved.kappa1, areas);
+    o.achieved2 = ComputeCurvatureStatistics(o.achieved.kappa2, areas);
+    const Eigen::VectorXd error = ((o.targets.kappa1 - o.achieved.kappa1).array().square() +
+                                   (o.targets.kappa2 - o.achieved.kappa2).array().square()).sqrt();
+    o.error = ComputeCurvatureStatistics(error, areas);
+    result.layers.push_back(std::move(o));
+  }
+  result.sigma = initial > 0 ? 1.0 - remaining / initial
+                             : (remaining > 0 ? -std::numeric_limits<double>::infinity() : 1.0);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+nlohmann::json CurvatureProcessingResult::ToJson() const {
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json json;
+  json["sigma"] = number(sigma);
+  json["iterations"] = iterations;
+  json["seconds"] = seconds;
+  json["solve_seconds"] = solve_seconds;
+  json["solves"] = deformation.solves;
+  json["converged"] = deformation.summary.converged;
+  json["termination"] = deformation.summary.termination;
+  json["final_cost"] = deformation.summary.final_cost;
+  json["vertices"] = num_vertices;
+  json["fixed"] = num_fixed;
+  json["layers"] = nlohmann::json::array();
+  for (const CurvatureLayerOutcome& o : layers) {
+    json["layers"].push_back(
+        {{"radius", o.radius},
+         {"weight", o.weight},
+         {"sigma", number(o.sigma)},
+         {"original", {{"kappa1", o.original1.ToJson()}, {"kappa2", o.original2.ToJson()}}},
+         {"target", {{"kappa1", o.target1.ToJson()}, {"kappa2", o.target2.ToJson()}}},
+         {"achieved", {{"kappa1", o.achieved1.ToJson()}, {"kappa2", o.achieved2.ToJson()}}},
+         {"error", o.error.ToJson()}});
+  }
+  return json;
+}
+
+}  // namespace formwork

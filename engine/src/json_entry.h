@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: MIT
+// Internal to formwork_engine: a JSON value with its place in a document, for one-line errors
+// naming the file and the entry, and the vertex selectors of docs/constraints.md. Shared by the
+// constraints file (deformation_setup.cc) and the curvature filters file (curvature_filter_io.cc).
+#pragma once
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "formwork/error.h"
+#include "formwork/mesh.h"
+#include "formwork/selection.h"
+
+namespace formwork {
+namespace json_entry {
+
+using Json = nlohmann::json;
+
+// A JSON value together with its place in the document ("constraints[2].patch.sphere"), so
+// every check can say where it failed.
+class Entry {
+ public:
+  Entry(const Json& value, std::string source, std::string where)
+      : value_(value), source_(std::move(source)), where_(std::move(where)) {}
+
+  const Json& value() const { return value_; }
+  const std::string& where() const { return where_; }
+
+  [[noreturn]] void Fail(const std::string& problem) const {
+    throw Error(source_, where_.empty() ? problem : where_ + ": " + problem);
+  }
+
+  bool Has(const std::string& key) const { return value_.is_object() && value_.contains(key); }
+
+  Entry Child(const std::string& key) const {
+    if (!Has(key)) Fail(fmt::format("missing key '{}'", key));
+    return Entry(value_.at(key), source_, where_.empty() ? key : where_ + "." + key);
+  }
+  Entry Element(size_t index) const {
+    return Entry(value_.at(index), source_, fmt::format("{}[{}]", where_, index));
+  }
+
+  void RequireObject(const std::set<std::string>& allowed) const {
+    if (!value_.is_object()) Fail("expected an object");
+    for (const auto& [key, unused] : value_.items()) {
+      if (allowed.count(key) == 0) {
+        std::string names;
+        for (const auto& name : allowed) names += (names.empty() ? "" : ", ") + name;
+        Fail(fmt::format("unknown key '{}' (expected one of: {})", key, names));
+      }
+    }
+  }
+
+  double Number() const {
+    if (!value_.is_number()) Fail(fmt::format("expected a number, got {}", value_.dump()));
+    return value_.get<double>();
+  }
+  double PositiveNumber() const {
+    const double v = Number();
+    if (!(v > 0)) Fail(fmt::format("must be positive, got {}", v));
+    return v;
+  }
+  double NonNegativeNumber() const {
+    const double v = Number();
+    if (!(v >= 0)) Fail(fmt::format("must not be negative, got {}", v));
+    return v;
+  }
+  int Integer() const {
+    if (!value_.is_number_integer()) Fail(fmt::format("expected an integer, got {}", value_.dump()));
+    return value_.get<int>();
+  }
+  bool Boolean() const {
+    if (!value_.is_boolean()) Fail(fmt::format("expected true or false, got {}", value_.dump()));
+    return value_.get<bool>();
+  }
+  std::string String() const {
+    if (!value_.is_string()) Fail(fmt::format("expected a string, got {}", value_.dump()));
+    return value_.get<std::string>();
+  }
+  Eigen::Vector3d Vector3() const {
+    if (!value_.is_array() || value_.size() != 3) Fail(fmt::format("expected [x, y, z], got {}", value_.dump()));
+    Eigen::Vector3d v;
+    for (size_t k = 0; k < 3; ++k) v[k] = Element(k).Number();
+    return v;
+  }
+  std::vector<int> Integers() const {
+    if (!value_.is_array()) Fail(fmt::format("expected a list of indices, got {}", value_.dump()));
+    std::vector<int> out;
+    for (size_t k = 0; k < value_.size(); ++k) out.push_back(Element(k).Integer());
+    return out;
+  }
+  /// Runs a selector function, prefixing its error with this entry's place.
+  template <typename F>
+  auto Select(F&& select) const {
+    try {
+      return select();
+    } catch (const Error& e) {
+      Fail(e.what());
+    }
+  }
+
+ private:
+  const Json& value_;
+  std::string source_;
+  std::string where_;
+};
+
+// The one key of a selector object, e.g. {"box": {...}} -> "box".
+inline std::string SelectorKind(const Entry& entry, const std::set<std::string>& kinds) {
+  if (!entry.value().is_object() || entry.value().empty()) {
+    entry.Fail("expected a selector object");
+  }
+  std::string kind;
+  for (const auto& [key, unused] : entry.value().items()) {
+    if (kinds.count(key) > 0) {
+      if (!kind.empty()) entry.Fail(fmt::format("two selectors, '{}' and '{}': give one", kind, key));
+      kind = key;
+    }
+  }
+  if (kind.empty()) {
+    std::string names;
+    for (const auto& name : kinds) names += (names.empty() ? "" : ", ") + name;
+    entry.Fail(fmt::format("no selector (expected one of: {})", names));
+  }
+  return kind;
+}
+
+inline std::vector<int> ParseVertexSelector(const Entry& entry, const Mesh& mesh) {
+  if (entry.value().is_array()) return entry.Select([&] { return SelectVertices(mesh, entry.Integers()); });
+  const std::string kind = SelectorKind(entry, {"box", "sphere", "below_plane", "list"});
+  entry.RequireObject({kind});
+  const Entry e = entry.Child(kind);
+  if (kind == "box") {
+    e.RequireObject({"min", "max"});
+    const Eigen::Vector3d min = e.Child("min").Vector3(), max = e.Child("max").Vector3();
+    return e.Select([&] { return SelectVerticesInBox(mesh, min, max); });
+  }
+  if (kind == "sphere") {
+    e.RequireObject({"center", "radius"});
+    const Eigen::Vector3d center = e.Child("center").Vector3();
+    const double radius = e.Child("radius").PositiveNumber();
+    return e.Select([&] { return SelectVerticesInSphere(mesh, center, radius); });
+  }
+  if (kind == "below_plane") {
+    e.RequireObject({"point", "normal"});
+    const Eigen::Vector3d point = e.Child("point").Vector3(), normal = e.Child("normal").Vector3();
+    if (normal.norm() == 0) e.Child("normal").Fail("the normal must not be zero");
+    return e.Select([&] { return SelectVerticesBelowPlane(mesh, point, normal); });
+  }
+  return e.Select([&] { return SelectVertices(mesh, e.Integers()); });
+}
+
+}  // namespace json_entry
+}  // namespace formwork
