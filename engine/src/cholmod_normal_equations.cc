@@ -1,41 +1,41 @@
 // SPDX-License-Identifier: MIT
-// CHOLMOD supernodal Cholesky of J^T J with the symbolic analysis reused across Gauss-Newton
-// iterations (see cholmod_normal_equations.h).
+// CHOLMOD supernodal Cholesky of a caller-assembled J^T J, with the symbolic analysis done once
+// per pattern (see cholmod_normal_equations.h).
 #include "cholmod_normal_equations.h"
+
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 namespace formwork {
 namespace internal {
 namespace {
 
-// Ceres' CRS rows of J (m x n) are exactly the compressed columns of J^T (n x m): CHOLMOD can
-// read J^T in place, without a copy.
-cholmod_sparse TransposedView(const ceres::CRSMatrix& jacobian) {
-  cholmod_sparse a{};
-  a.nrow = static_cast<size_t>(jacobian.num_cols);
-  a.ncol = static_cast<size_t>(jacobian.num_rows);
-  a.nzmax = jacobian.values.size();
-  a.p = const_cast<int*>(jacobian.rows.data());
-  a.i = const_cast<int*>(jacobian.cols.data());
-  a.nz = nullptr;
-  a.x = const_cast<double*>(jacobian.values.data());
-  a.z = nullptr;
-  a.stype = 0;
-  a.itype = CHOLMOD_INT;
-  a.xtype = CHOLMOD_REAL;
-  a.dtype = CHOLMOD_DOUBLE;
-  // Ceres does not promise sorted columns within a row; CHOLMOD accepts unsorted input.
-  a.sorted = 0;
-  a.packed = 1;
-  return a;
+// How many threads the BLAS under CHOLMOD uses. Debian's CHOLMOD calls whatever libblas.so.3
+// the alternatives system selects; with libopenblas0-pthread that is OpenBLAS, which by default
+// starts one thread per core and keeps them spinning after each call, so they compete with the
+// evaluator's own threads. Looked up at run time: with another BLAS (ATLAS, the reference BLAS)
+// the symbol is absent and nothing is changed. FORMWORK_BLAS_THREADS overrides (benchmarks).
+void SetBlasThreads(int num_threads) {
+  using SetThreads = void (*)(int);
+  static const SetThreads set_threads =
+      reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (set_threads == nullptr) return;
+  if (const char* forced = std::getenv("FORMWORK_BLAS_THREADS")) {
+    const int value = std::atoi(forced);
+    if (value > 0) num_threads = value;
+  }
+  set_threads(std::max(1, num_threads));
 }
 
 }  // namespace
 
-CholmodNormalEquations::CholmodNormalEquations() {
+CholmodNormalEquations::CholmodNormalEquations(int num_threads) : num_threads_(num_threads) {
   cholmod_start(&common_);
   // Always supernodal: the BLAS-3 kernels are what make large mesh problems fast (with
   // OpenBLAS, DEPENDENCIES.md). Small problems lose nothing noticeable.
@@ -51,69 +51,69 @@ CholmodNormalEquations::~CholmodNormalEquations() {
   cholmod_finish(&common_);
 }
 
-bool CholmodNormalEquations::SamePattern(const ceres::CRSMatrix& jacobian) const {
-  return factor_ != nullptr && jacobian.num_rows == pattern_num_rows_ &&
-         jacobian.num_cols == pattern_num_cols_ && jacobian.rows == pattern_rows_ &&
-         jacobian.cols == pattern_cols_;
+void CholmodNormalEquations::SetPattern(int n, const std::vector<int>& column_starts,
+                                        const std::vector<int>& row_indices) {
+  if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
+  n_ = n;
+  column_starts_ = column_starts;
+  row_indices_ = row_indices;
 }
 
-CholmodNormalEquations::Result CholmodNormalEquations::Solve(const ceres::CRSMatrix& jacobian,
+CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* values,
                                                              const double* rhs,
                                                              double* solution) {
-  auto start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   Result result;
-  const int n = jacobian.num_cols;
-  cholmod_sparse jt = TransposedView(jacobian);
+  const int n = n_;
+  // A view of the caller's values on our pattern: upper triangle, symmetric (stype 1).
+  cholmod_sparse jtj{};
+  jtj.nrow = static_cast<size_t>(n);
+  jtj.ncol = static_cast<size_t>(n);
+  jtj.nzmax = row_indices_.size();
+  jtj.p = column_starts_.data();
+  jtj.i = row_indices_.data();
+  jtj.nz = nullptr;
+  jtj.x = const_cast<double*>(values);
+  jtj.z = nullptr;
+  jtj.stype = 1;
+  jtj.itype = CHOLMOD_INT;
+  jtj.xtype = CHOLMOD_REAL;
+  jtj.dtype = CHOLMOD_DOUBLE;
+  jtj.sorted = 1;
+  jtj.packed = 1;
 
-  // J^T J explicitly, upper triangle, symmetric (stype 1). Measured on the 10k-vertex grid of
-  // bench/solver_bench.cc this is 10-20% faster per iteration than letting CHOLMOD factorize
-  // the unsymmetric J^T as A A^T (which re-forms the products inside every factorization).
-  cholmod_sparse* jtj = nullptr;
-  {
-    cholmod_sparse* full = cholmod_aat(&jt, nullptr, 0, 1, &common_);
-    if (full != nullptr) {
-      jtj = cholmod_copy(full, 1, 1, &common_);
-      cholmod_free_sparse(&full, &common_);
+  SetBlasThreads(num_threads_);
+  if (factor_ == nullptr) {
+    if (const char* ordering = std::getenv("FORMWORK_CHOLMOD_ORDERING")) {
+      const std::string name = ordering;
+      common_.nmethods = 1;
+      common_.method[0].ordering = name == "metis"    ? CHOLMOD_METIS
+                                   : name == "nesdis" ? CHOLMOD_NESDIS
+                                   : name == "amd"    ? CHOLMOD_AMD
+                                                      : CHOLMOD_AMD;
+      if (name == "all") common_.nmethods = 9;
+      if (name == "default") common_.nmethods = 0;
     }
-  }
-  struct Free {
-    cholmod_sparse** m;
-    cholmod_common* c;
-    ~Free() {
-      if (*m != nullptr) cholmod_free_sparse(m, c);
-    }
-  } free_jtj{&jtj, &common_};
-  if (jtj == nullptr) {
-    result.error = "CHOLMOD could not form J^T J (status " + std::to_string(common_.status) + ")";
-    return result;
-  }
-  result.assemble_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  start = std::chrono::steady_clock::now();
-
-  if (!SamePattern(jacobian)) {
-    if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
-    factor_ = cholmod_analyze(jtj, &common_);
+    factor_ = cholmod_analyze(&jtj, &common_);
     if (factor_ == nullptr) {
       result.error = "CHOLMOD could not analyse J^T J (status " +
                      std::to_string(common_.status) + ")";
       return result;
     }
     ++symbolic_factorizations_;
-    pattern_num_rows_ = jacobian.num_rows;
-    pattern_num_cols_ = jacobian.num_cols;
-    pattern_rows_ = jacobian.rows;
-    pattern_cols_ = jacobian.cols;
+    if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
+      std::fprintf(stderr, "cholmod: n %d nnz(upper) %zu lnz %.0f flops %.3g ordering %d super %d\n", n,
+                   row_indices_.size(), common_.lnz, common_.fl, factor_->ordering, factor_->is_super);
+    }
   }
 
-  // diag(J^T J) scales the regularization, so it is relative to the problem's own units.
+  // diag(J^T J) scales the regularization, so it is relative to the problem's own units. The
+  // diagonal is the last entry of each sorted upper column.
   double max_diagonal = 0.0;
-  {
-    std::vector<double> diagonal(static_cast<size_t>(n), 0.0);
-    for (size_t k = 0; k < jacobian.values.size(); ++k) {
-      diagonal[static_cast<size_t>(jacobian.cols[k])] += jacobian.values[k] * jacobian.values[k];
+  for (int c = 0; c < n; ++c) {
+    if (column_starts_[c + 1] > column_starts_[c]) {
+      max_diagonal = std::max(max_diagonal, values[column_starts_[c + 1] - 1]);
     }
-    for (double d : diagonal) max_diagonal = std::max(max_diagonal, d);
   }
   if (!(max_diagonal > 0.0) || !std::isfinite(max_diagonal)) max_diagonal = 1.0;
 
@@ -133,7 +133,7 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const ceres::CRSMat
   for (double shift : relative_shifts) {
     const double lambda = shift * max_diagonal;
     double beta[2] = {lambda, 0.0};
-    const int ok = cholmod_factorize_p(jtj, beta, nullptr, 0, factor_, &common_);
+    const int ok = cholmod_factorize_p(&jtj, beta, nullptr, 0, factor_, &common_);
     ++numeric_factorizations_;
     if (!ok || common_.status == CHOLMOD_NOT_POSDEF || factor_->minor < factor_->n) {
       last_error = "J^T J + " + std::to_string(lambda) + " I is not positive definite (column " +
@@ -145,9 +145,10 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const ceres::CRSMat
       last_error = "CHOLMOD solve failed (status " + std::to_string(common_.status) + ")";
       continue;
     }
-    const double* values = static_cast<const double*>(x->x);
-    const bool finite = std::all_of(values, values + n, [](double v) { return std::isfinite(v); });
-    if (finite) std::copy(values, values + n, solution);
+    const double* values_x = static_cast<const double*>(x->x);
+    const bool finite =
+        std::all_of(values_x, values_x + n, [](double v) { return std::isfinite(v); });
+    if (finite) std::copy(values_x, values_x + n, solution);
     cholmod_free_dense(&x, &common_);
     if (!finite) {
       last_error = "the solution of the normal equations is not finite";

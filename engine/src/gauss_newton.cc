@@ -2,13 +2,15 @@
 // The thesis's Gauss-Newton minimizer (section 2.2.1 with the implementation choices of 2.2.3):
 // normal equations (J^T J) d = -J^T f by sparse Cholesky (item 4), the halving line search of
 // item 5, and the stopping criteria 2.45 (gradient, before solving), 2.46 (step, during the line
-// search) and 2.47 (function, after it) of item 8.
+// search) and 2.47 (function, after it) of item 8. Residuals, J^T f and J^T J come from the
+// solver's own evaluator (residual_evaluator.h), not from ceres::Problem::Evaluate.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "cholmod_normal_equations.h"
+#include "residual_evaluator.h"
 #include "solver_internal.h"
 
 namespace formwork {
@@ -17,21 +19,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-bool AllFinite(const std::vector<double>& v) {
-  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-}
-
-// Residuals, gradient and Jacobian at the blocks' current values. False if a cost function
-// refuses the point or anything comes back non-finite: such a point is never accepted.
-bool EvaluateWithJacobian(ceres::Problem& problem, const ceres::Problem::EvaluateOptions& options,
-                          double* energy, std::vector<double>* gradient,
-                          ceres::CRSMatrix* jacobian) {
-  double cost = 0.0;
-  if (!problem.Evaluate(options, &cost, nullptr, gradient, jacobian)) return false;
-  *energy = 2.0 * cost;
-  return std::isfinite(*energy) && AllFinite(*gradient) && AllFinite(jacobian->values);
-}
 
 }  // namespace
 
@@ -42,18 +29,19 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
   summary.minimizer = "gauss_newton";
 
   const FreeParameters free(problem);
-  ceres::Problem::EvaluateOptions evaluate;
-  // Listing the free blocks makes Ceres drop the constant ones from J and the gradient, so the
-  // normal equations are exactly over the optimization variables x.
-  evaluate.parameter_blocks = free.blocks();
-  evaluate.num_threads = options.num_threads;
+  // The evaluator's columns are exactly the free blocks' tangent coordinates, so the normal
+  // equations are over the optimization variables x.
+  ResidualEvaluator evaluator(problem, free, options.num_threads);
+  evaluator.SetGroups(groups);
+  CholmodNormalEquations normal_equations(options.num_threads);
+  normal_equations.SetPattern(evaluator.num_columns(), evaluator.column_starts(),
+                              evaluator.row_indices());
 
   std::vector<double> x;  // the last accepted iterate (ambient coordinates)
   free.Save(&x);
   double energy = kInfinity;
-  std::vector<double> gradient;
-  ceres::CRSMatrix jacobian;
-  CholmodNormalEquations normal_equations;
+  ResidualEvaluator::NormalEquations equations;
+  const std::vector<double>& gradient = equations.gradient;
 
   auto finish = [&](bool converged, std::string termination) {
     free.Load(x);  // the line search leaves trial values in the blocks
@@ -65,43 +53,42 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
     summary.seconds = SecondsSince(solve_start);
     return summary;
   };
-  // Reports an iteration, runs the user's callback; false means cancelled.
+  // Reports an iteration (the evaluator still holds the per-block energies of the point just
+  // evaluated with its Jacobian), runs the user's callback; false means cancelled.
   auto report = [&](IterationReport&& iteration) {
-    const auto start = Clock::now();
-    iteration.block_energies = GroupEnergies(problem, groups, options.num_threads);
-    iteration.evaluate_seconds += SecondsSince(start);
+    iteration.block_energies = evaluator.GroupEnergies();
     summary.iterations_report.push_back(std::move(iteration));
     return !options.callback || options.callback(summary.iterations_report.back());
+  };
+  // Residuals, J^T f and J^T J at the blocks' current values. False if a cost function
+  // refuses the point or anything comes back non-finite: such a point is never accepted.
+  auto evaluate = [&](IterationReport* iteration) {
+    const bool ok = evaluator.Evaluate(&equations);
+    iteration->evaluate_seconds += equations.evaluate_seconds;
+    iteration->assemble_seconds += equations.assemble_seconds;
+    if (ok) energy = equations.energy;
+    return ok;
   };
 
   try {
     IterationReport initial;
-    {
-      const auto start = Clock::now();
-      const bool ok = EvaluateWithJacobian(problem, evaluate, &energy, &gradient, &jacobian);
-      initial.evaluate_seconds = SecondsSince(start);
-      if (!ok) {
-        energy = kInfinity;
-        summary.initial_cost = kInfinity;
-        return finish(false,
-                      "failed: the residuals or Jacobian cannot be evaluated (or are not "
-                      "finite) at the initial point");
-      }
-    }
-    if (gradient.size() != static_cast<size_t>(free.tangent_size()) ||
-        jacobian.num_cols != free.tangent_size()) {
-      return finish(false, "failed: Ceres returned a gradient of " +
-                               std::to_string(gradient.size()) + " entries for " +
-                               std::to_string(free.tangent_size()) + " free coordinates");
+    if (!evaluate(&initial)) {
+      energy = kInfinity;
+      summary.initial_cost = kInfinity;
+      return finish(false,
+                    "failed: the residuals or Jacobian cannot be evaluated (or are not "
+                    "finite) at the initial point");
     }
     summary.initial_cost = energy;
     initial.iteration = 0;
     initial.cost = energy;
     initial.max_gradient = MaxAbs(gradient);
+    initial.assemble_seconds = 0.0;  // iteration 0 solves nothing; its J^T J is step 1's
     if (!report(std::move(initial))) return finish(false, "cancelled");
 
     std::vector<double> rhs(static_cast<size_t>(free.tangent_size()));
     std::vector<double> step(rhs.size());
+    double pending_assemble = equations.assemble_seconds;  // forming this step's J^T J
     for (int k = 1;; ++k) {
       // 2.45, before solving: the objective is too shallow to go on.
       const double max_gradient = MaxAbs(gradient);
@@ -113,14 +100,13 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
       IterationReport iteration;
       iteration.iteration = k;
 
-      // The right-hand side -J^T f is Ceres' gradient (of F/2); J^T J is formed by CHOLMOD.
+      // The right-hand side -J^T f; J^T J was accumulated with it at the current point.
       auto start = Clock::now();
       for (size_t i = 0; i < rhs.size(); ++i) rhs[i] = -gradient[i];
-      iteration.assemble_seconds = SecondsSince(start);
+      iteration.assemble_seconds = pending_assemble + SecondsSince(start);
 
       const CholmodNormalEquations::Result solved =
-          normal_equations.Solve(jacobian, rhs.data(), step.data());
-      iteration.assemble_seconds += solved.assemble_seconds;
+          normal_equations.Solve(equations.jtj.data(), rhs.data(), step.data());
       iteration.factor_seconds = solved.factor_seconds;
       iteration.regularization = solved.regularization;
       if (!solved.ok) return finish(false, "failed: " + solved.error);
@@ -133,7 +119,7 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
       auto trial_energy = [&](double alpha) {
         ++iteration.line_search_evaluations;
         if (!free.LoadStep(x, alpha, step)) return kInfinity;
-        return EvaluateEnergy(problem, evaluate);
+        return evaluator.Energy();
       };
       double alpha = 1.0;  // a)
       double trial = trial_energy(alpha);
@@ -157,20 +143,25 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
         alpha = half;
         trial = half_trial;
       }
+      iteration.evaluate_seconds = SecondsSince(start);
 
       // Accept x + alpha d, and evaluate J there for the next iteration (and this report).
       if (!free.LoadStep(x, alpha, step)) return finish(false, "failed: the step is not finite");
       const double previous_energy = energy;
       std::vector<double> previous_x = x;
       free.Save(&x);
-      if (!EvaluateWithJacobian(problem, evaluate, &energy, &gradient, &jacobian)) {
+      IterationReport next;  // collects the timing of the evaluation at x_k
+      if (!evaluate(&next)) {
         // The line search accepted the point on its residuals alone; without a Jacobian it is
         // no use, so fall back to the previous (valid) iterate.
         x = std::move(previous_x);
         energy = previous_energy;
         return finish(false, "failed: the Jacobian cannot be evaluated at an accepted point");
       }
-      iteration.evaluate_seconds = SecondsSince(start);
+      // The residuals and Jacobian at x_k count as this iteration's evaluation; the J^T J
+      // formed with them is the next step's assembly.
+      iteration.evaluate_seconds += next.evaluate_seconds;
+      pending_assemble = next.assemble_seconds;
       iteration.cost = energy;
       iteration.max_gradient = MaxAbs(gradient);
       iteration.step_size = alpha;

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // formwork::Solve on problems with known minima: linear least squares (Gauss-Newton is exact
 // in one step, thesis 2.2.1), Rosenbrock and an exponential fit (both minimizers), constant and
-// manifold parameter blocks, per-group energies, and the reuse of CHOLMOD's symbolic analysis.
+// manifold parameter blocks, per-group energies, the reuse of CHOLMOD's symbolic analysis, and
+// Gauss-Newton's own evaluator against Ceres' Jacobian (loss functions, manifolds).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -400,6 +402,69 @@ TEST(Solver, RejectsInvalidOptionsAndForeignResidualBlocks) {
     EXPECT_NE(std::string(e.what()).find("stray"), std::string::npos) << e.what();
   }
   EXPECT_EQ(x[0], 0.0);  // nothing was solved
+}
+
+// The Gauss-Newton minimizer evaluates the problem itself (not through Problem::Evaluate):
+// with loss functions, a non-linear manifold, a subset manifold and constant blocks, its first
+// step must still be exactly the Gauss-Newton step built from Ceres' own residuals and
+// Jacobian, d = -(J^T J)^-1 J^T f, and its initial F and max |J^T f| Ceres' values.
+TEST(GaussNewton, StepMatchesCeresJacobianWithLossFunctionsAndManifolds) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<std::array<double, 3>> points(6);
+  for (auto& p : points) p = {uniform(random), uniform(random), 1.0 + uniform(random)};
+  std::array<double, 3> direction = {0.6, 0.0, 0.8};  // on the unit sphere
+  ceres::Problem problem;
+  for (size_t i = 0; i + 1 < points.size(); ++i) {
+    problem.AddResidualBlock(new Spring(0.7), i % 2 == 0 ? new ceres::HuberLoss(0.1) : nullptr,
+                             points[i].data(), points[i + 1].data());
+  }
+  const double target[3] = {0.2, -0.3, 0.5};
+  for (size_t i = 0; i < points.size(); i += 2) {
+    problem.AddResidualBlock(new Anchor(target, 0.5), new ceres::CauchyLoss(0.3), points[i].data());
+  }
+  for (size_t i = 1; i < points.size(); i += 2) {
+    problem.AddResidualBlock(new Difference(target), nullptr, points[i].data(), direction.data());
+  }
+  problem.SetManifold(direction.data(), new ceres::SphereManifold<3>());
+  problem.SetManifold(points[1].data(), new ceres::SubsetManifold(3, {2}));
+  problem.SetParameterBlockConstant(points[4].data());
+  const std::array<double, 3> constant = points[4];
+
+  // Ceres' view at the initial point, over the free blocks in the problem's order.
+  std::vector<double*> blocks;
+  problem.GetParameterBlocks(&blocks);
+  ceres::Problem::EvaluateOptions evaluate;
+  for (double* b : blocks) {
+    if (!problem.IsParameterBlockConstant(b)) evaluate.parameter_blocks.push_back(b);
+  }
+  double cost = 0.0;
+  std::vector<double> residuals, gradient;
+  ceres::CRSMatrix crs;
+  ASSERT_TRUE(problem.Evaluate(evaluate, &cost, &residuals, &gradient, &crs));
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) jacobian(r, crs.cols[k]) = crs.values[k];
+  }
+  const Eigen::Map<const Eigen::VectorXd> f(residuals.data(), residuals.size());
+  const Eigen::VectorXd d = -(jacobian.transpose() * jacobian).ldlt().solve(jacobian.transpose() * f);
+  double max_gradient = 0.0;
+  for (double g : gradient) max_gradient = std::max(max_gradient, std::abs(g));
+
+  SolverOptions options;
+  options.max_iterations = 1;
+  const SolverSummary summary = formwork::Solve(problem, options);
+  Print("loss and manifolds", summary);
+  ASSERT_EQ(summary.iterations_report.size(), 2u);
+  EXPECT_NEAR(summary.iterations_report[0].cost, 2.0 * cost, 1e-12 * cost);
+  EXPECT_NEAR(summary.iterations_report[0].max_gradient, max_gradient, 1e-12 * max_gradient);
+  const auto& step = summary.iterations_report[1];
+  EXPECT_EQ(step.regularization, 0.0);
+  EXPECT_NEAR(step.step_norm, step.step_size * d.norm(), 1e-9 * d.norm());
+  EXPECT_LT(step.cost, summary.iterations_report[0].cost);
+  // The sphere manifold keeps its block on the sphere; the constant block never moves.
+  EXPECT_NEAR(std::hypot(direction[0], direction[1], direction[2]), 1.0, 1e-12);
+  EXPECT_EQ(points[4], constant);
 }
 
 }  // namespace

@@ -35,9 +35,10 @@ struct IterationReport {
   double step_norm = 0.0;
   /// Wall seconds spent evaluating residuals and Jacobians (line search included).
   double evaluate_seconds = 0.0;
-  /// Wall seconds spent assembling the normal equations: the sparse product J^T J and the
-  /// right-hand side -J^T f. Levenberg-Marquardt: 0, Ceres times assembly together with the
-  /// factorization.
+  /// Wall seconds spent assembling the normal equations of this step: accumulating J^T J and
+  /// the right-hand side -J^T f from each residual block's Jacobian (done while evaluating at
+  /// x_{k-1}, so counted here and not in that evaluation). Levenberg-Marquardt: 0, Ceres times
+  /// assembly together with the factorization.
   double assemble_seconds = 0.0;
   /// Wall seconds in sparse Cholesky: symbolic analysis (when done), numeric factorization and
   /// the triangular solves. Levenberg-Marquardt: Ceres' whole step-solver time.
@@ -72,7 +73,9 @@ struct SolverOptions {
   /// eps_F of 2.47: stop after the line search when |F_new - F| <= eps_F F (Ceres'
   /// function_tolerance has the same form).
   double function_tolerance = 1e-12;
-  /// Threads for residual and Jacobian evaluation (Problem::Evaluate / Ceres). >= 1.
+  /// Threads for residual and Jacobian evaluation (Gauss-Newton's own evaluator, or Ceres for
+  /// Levenberg-Marquardt), and for the BLAS under CHOLMOD's factorization when it is OpenBLAS.
+  /// >= 1.
   int num_threads = 2;
   /// Called after every iteration report is complete, iteration 0 included. Return false to
   /// cancel: Solve then returns at once with termination "cancelled", and the parameters hold
