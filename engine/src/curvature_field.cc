@@ -14,6 +14,8 @@
 
 #include <flann/flann.hpp>
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
@@ -222,51 +224,56 @@ CurvatureField ComputeCurvatureField(const Mesh& mesh, const CurvatureFieldOptio
   const std::vector<std::vector<int>> regions = CurvatureFieldRegions(mesh, options);
   const Positions positions = mesh.positions();
   const TriMesh& om = mesh.om();
-  std::vector<const double*> pointers;
-  CurvatureTensorValue value;
-  for (int v = 0; v < n; ++v) {
-    const auto vh = om.vertex_handle(v);
-    field.region_size[v] = static_cast<int>(regions[v].size());
-    if (om.vf_range(vh).begin() == om.vf_range(vh).end()) {
-      // No incident face: even if an unconnected ball reaches other vertices, the vertex is
-      // not on the surface, so its values are 0 by definition (a valid frame, no NaN).
-      field.flags[v] = kCurvatureFieldIsolated;
-      field.direction1.row(v) << 1, 0, 0;
-      field.direction2.row(v) << 0, 1, 0;
-      field.normal.row(v) << 0, 0, 1;
-      continue;
-    }
-    const CurvatureStencil stencil = BuildCurvatureStencil(mesh, v, regions[v]);
-    int flags = (stencil.boundary ? kCurvatureFieldBoundary : 0) |
-                (stencil.isolated ? kCurvatureFieldIsolated : 0);
-    const int valence = static_cast<int>(om.valence(vh));
-    if (valence < options.min_valence) flags |= kCurvatureFieldLowValence;
-    pointers.clear();
-    for (int g : stencil.vertices) pointers.push_back(positions.data() + 3 * g);
-    EvaluateCurvatureTensor(stencil, pointers.data(), false, &value);
-    const PrincipalCurvatures pc =
-        SelectPrincipalCurvatures(value.tensor, value.normal, options.normal_rule);
-    const bool finite = std::isfinite(pc.kappa1) && std::isfinite(pc.kappa2) &&
-                        pc.direction1.allFinite() && pc.direction2.allFinite() &&
-                        pc.normal.allFinite();
-    if (!stencil.isolated && (!(value.area > 0) || !finite)) flags |= kCurvatureFieldDegenerate;
-    field.flags[v] = flags;
-    field.area[v] = std::isfinite(value.area) ? value.area : 0;
-    if (!finite) {
-      // Keep the zeros and give a valid frame, so downstream code never meets a NaN.
-      field.direction1.row(v) << 1, 0, 0;
-      field.direction2.row(v) << 0, 1, 0;
-      field.normal.row(v) << 0, 0, 1;
-      continue;
-    }
-    field.kappa1[v] = pc.kappa1;
-    field.kappa2[v] = pc.kappa2;
-    field.mean[v] = 0.5 * (pc.kappa1 + pc.kappa2);
-    field.gaussian[v] = pc.kappa1 * pc.kappa2;
-    field.direction1.row(v) = pc.direction1.transpose();
-    field.direction2.row(v) = pc.direction2.transpose();
-    field.normal.row(v) = pc.normal.transpose();
-  }
+  // Vertices are independent (each writes only its own rows, the mesh is only read), so
+  // they are evaluated in parallel; the result does not depend on the thread count.
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 256),
+                    [&](const tbb::blocked_range<int>& range) {
+      std::vector<const double*> pointers;
+      CurvatureTensorValue value;
+      for (int v = range.begin(); v < range.end(); ++v) {
+        const auto vh = om.vertex_handle(v);
+        field.region_size[v] = static_cast<int>(regions[v].size());
+        if (om.vf_range(vh).begin() == om.vf_range(vh).end()) {
+          // No incident face: even if an unconnected ball reaches other vertices, the vertex is
+          // not on the surface, so its values are 0 by definition (a valid frame, no NaN).
+          field.flags[v] = kCurvatureFieldIsolated;
+          field.direction1.row(v) << 1, 0, 0;
+          field.direction2.row(v) << 0, 1, 0;
+          field.normal.row(v) << 0, 0, 1;
+          continue;
+        }
+        const CurvatureStencil stencil = BuildCurvatureStencil(mesh, v, regions[v]);
+        int flags = (stencil.boundary ? kCurvatureFieldBoundary : 0) |
+                    (stencil.isolated ? kCurvatureFieldIsolated : 0);
+        const int valence = static_cast<int>(om.valence(vh));
+        if (valence < options.min_valence) flags |= kCurvatureFieldLowValence;
+        pointers.clear();
+        for (int g : stencil.vertices) pointers.push_back(positions.data() + 3 * g);
+        EvaluateCurvatureTensor(stencil, pointers.data(), false, &value);
+        const PrincipalCurvatures pc =
+            SelectPrincipalCurvatures(value.tensor, value.normal, options.normal_rule);
+        const bool finite = std::isfinite(pc.kappa1) && std::isfinite(pc.kappa2) &&
+                            pc.direction1.allFinite() && pc.direction2.allFinite() &&
+                            pc.normal.allFinite();
+        if (!stencil.isolated && (!(value.area > 0) || !finite)) flags |= kCurvatureFieldDegenerate;
+        field.flags[v] = flags;
+        field.area[v] = std::isfinite(value.area) ? value.area : 0;
+        if (!finite) {
+          // Keep the zeros and give a valid frame, so downstream code never meets a NaN.
+          field.direction1.row(v) << 1, 0, 0;
+          field.direction2.row(v) << 0, 1, 0;
+          field.normal.row(v) << 0, 0, 1;
+          continue;
+        }
+        field.kappa1[v] = pc.kappa1;
+        field.kappa2[v] = pc.kappa2;
+        field.mean[v] = 0.5 * (pc.kappa1 + pc.kappa2);
+        field.gaussian[v] = pc.kappa1 * pc.kappa2;
+        field.direction1.row(v) = pc.direction1.transpose();
+        field.direction2.row(v) = pc.direction2.transpose();
+        field.normal.row(v) = pc.normal.transpose();
+      }
+                    });
   return field;
 }
 
