@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "curvature_processing_command.h"
 #include "formwork/curvature_field.h"
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
@@ -35,8 +36,9 @@ struct CurvatureCommandOptions {
   int bins = 64;
   double range_percentile = 98;
   bool json = false, overwrite = false;
-  // The processing path (--filters FILE --out OUT --report REPORT, issue 4 items 2 and 3)
-  // adds its options here and its branch in the runner below, before RunCurvatureAnalysis.
+  // The processing path (--filters FILE --out OUT --report REPORT, issue 4 items 2 and 3):
+  // curvature_processing_command.cc.
+  CurvatureProcessingCliOptions processing;
 };
 
 // Refuses an output that is the input mesh (even with --overwrite) or that exists without
@@ -235,11 +237,16 @@ Runner AddCurvatureCommand(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--json", options->json, "Print the statistics as one JSON object on stdout");
   command->add_flag("--overwrite", options->overwrite, "Replace existing output files");
+  AddCurvatureProcessingOptions(command, &options->processing);
   return [options]() {
+    CheckCurvatureProcessingOutputs(options->processing, options->mesh, options->overwrite);
     CheckOutput(options->export_path, "--export", *options);
     CheckOutput(options->render_path, "--render", *options);
     CheckOutput(options->histogram_path, "--histogram", *options);
     const Mesh mesh = ReadMesh(options->mesh);
+    if (!options->processing.filters.empty()) {
+      return RunCurvatureProcessing(options->processing, options->mesh, mesh, options->json, options->overwrite);
+    }
     return RunCurvatureAnalysis(*options, mesh);
   };
 }
