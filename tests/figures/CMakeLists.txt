@@ -4,7 +4,7 @@
 # run in about two minutes on two cores.
 set(_figure_plugins energy_position energy_areal energy_conformal energy_curvature energy_length
     energy_area energy_normal_curvature energy_path_curvature energy_triangle_metric)
-foreach(_test figure_3_3_test figure_3_5_test figure_3_6_test figure_3_8_test figure_3_11_test)
+foreach(_test figure_3_3_test figure_3_5_test figure_3_6_test figure_3_8_test figure_3_11_test figure_3_13_test bad_input_test)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_test}.cc)
     formwork_add_gtest(${_test} SOURCES ${_test}.cc)
     add_dependencies(${_test} ${_figure_plugins})
