@@ -24,6 +24,7 @@ void BindGenerators(py::module_& m);
 void BindPlugins(py::module_& m);
 void BindDeformation(py::module_& m);
 void BindCurvature(py::module_& m);
+void BindCurvatureProcessing(py::module_& m);
 
 // pybind11's Eigen caster rejects a wrongly shaped array with a generic TypeError listing the
 // overloads; these converters instead throw formwork::Error naming the argument and the shape

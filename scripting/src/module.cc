@@ -20,4 +20,5 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindPlugins(m);
   fp::BindDeformation(m);
   fp::BindCurvature(m);
+  fp::BindCurvatureProcessing(m);
 }

@@ -12,7 +12,9 @@ The same engine calls the CLI and the GUI make, on numpy arrays:
   ``surface_area``) and topology (``boundary_loops``, ``connected_components``, ``genus``).
 - Fixture meshes with known geometry: ``icosphere``, ``uv_sphere``, ``cylinder``, ``torus``,
   ``plane_grid``, ``surface_of_revolution``.
-- Curvature: ``curvature`` (principal, mean and Gaussian curvature per vertex at a scale).
+- Curvature: ``curvature`` (principal, mean and Gaussian curvature per vertex at a scale);
+  ``process_curvature`` (curvature-domain shape processing: filtered curvature targets
+  reconstructed into a surface, thesis 3.6).
 - Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
   ``panel_type``.
 
@@ -71,6 +73,8 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     deform,
     # curvature field
     curvature,
+    # curvature-domain processing
+    process_curvature,
 )
 
 __all__ = [
@@ -83,6 +87,7 @@ __all__ = [
     "energy_block", "energy_blocks", "load_plugins", "panel_type", "panel_types", "plugins",
     "deform",
     "curvature",
+    "process_curvature",
 ]
 
 # Show the public names in reprs, help() and tracebacks (formwork.Mesh, not
