@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 
 namespace formwork {
 namespace internal {
@@ -52,11 +51,75 @@ CholmodNormalEquations::~CholmodNormalEquations() {
 }
 
 void CholmodNormalEquations::SetPattern(int n, const std::vector<int>& column_starts,
-                                        const std::vector<int>& row_indices) {
+                                        const std::vector<int>& row_indices,
+                                        const std::vector<int>& block_starts) {
   if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
   n_ = n;
   column_starts_ = column_starts;
   row_indices_ = row_indices;
+  block_starts_.clear();
+  // Only non-empty blocks are nodes of the block graph.
+  for (size_t b = 0; b + 1 < block_starts.size(); ++b) {
+    if (block_starts[b + 1] > block_starts[b]) block_starts_.push_back(block_starts[b]);
+  }
+  if (!block_starts_.empty()) block_starts_.push_back(n);
+}
+
+cholmod_factor* CholmodNormalEquations::Analyze(cholmod_sparse* jtj) {
+  // Mesh problems: nested dissection gives markedly less fill than AMD (bunny00's drag, 96k
+  // unknowns: 1.23-1.26 GFlop per factorization against AMD's 1.70), but METIS on the scalar
+  // pattern costs 0.6-0.9 s, several factorizations' worth of savings. Its graph has one node
+  // per coordinate; the 3 coordinates of a vertex always share their pattern, so METIS runs on
+  // the block graph (one node per parameter block, 9x fewer edges) and the block order is
+  // expanded back. Small problems keep CHOLMOD's default (AMD), which is cheap and as good.
+  const int num_blocks = block_starts_.empty() ? 0 : static_cast<int>(block_starts_.size()) - 1;
+  if (num_blocks >= kMinBlocksForMetis && num_blocks < n_) {
+    std::vector<int> block_of_column(static_cast<size_t>(n_), -1);
+    for (int b = 0; b < num_blocks; ++b) {
+      for (int c = block_starts_[b]; c < block_starts_[b + 1]; ++c) block_of_column[c] = b;
+    }
+    // The last column of a block holds every row block of the block column (upper triangle).
+    std::vector<int> starts(static_cast<size_t>(num_blocks) + 1, 0), rows;
+    rows.reserve(row_indices_.size() / 4);
+    for (int b = 0; b < num_blocks; ++b) {
+      const int last = block_starts_[b + 1] - 1;
+      int previous = -1;
+      for (int k = column_starts_[last]; k < column_starts_[last + 1]; ++k) {
+        const int row_block = block_of_column[row_indices_[k]];
+        if (row_block != previous && row_block >= 0) rows.push_back(row_block);
+        previous = row_block;
+      }
+      starts[b + 1] = static_cast<int>(rows.size());
+    }
+    cholmod_sparse graph{};
+    graph.nrow = graph.ncol = static_cast<size_t>(num_blocks);
+    graph.nzmax = rows.size();
+    graph.p = starts.data();
+    graph.i = rows.data();
+    graph.stype = 1;
+    graph.itype = CHOLMOD_INT;
+    graph.xtype = CHOLMOD_PATTERN;
+    graph.dtype = CHOLMOD_DOUBLE;
+    graph.sorted = 1;
+    graph.packed = 1;
+    std::vector<int> block_order(static_cast<size_t>(num_blocks));
+    if (cholmod_metis(&graph, nullptr, 0, 1, block_order.data(), &common_)) {
+      std::vector<int> order;
+      order.reserve(static_cast<size_t>(n_));
+      for (int b : block_order) {
+        for (int c = block_starts_[b]; c < block_starts_[b + 1]; ++c) order.push_back(c);
+      }
+      if (static_cast<int>(order.size()) == n_) {
+        common_.nmethods = 1;
+        common_.method[0].ordering = CHOLMOD_GIVEN;
+        cholmod_factor* factor = cholmod_analyze_p(jtj, order.data(), nullptr, 0, &common_);
+        common_.nmethods = 0;  // back to CHOLMOD's default choice
+        if (factor != nullptr) return factor;
+      }
+    }
+    // METIS missing (CHOLMOD built without it) or failed: the default analysis below.
+  }
+  return cholmod_analyze(jtj, &common_);
 }
 
 CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* values,
@@ -84,17 +147,7 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
 
   SetBlasThreads(num_threads_);
   if (factor_ == nullptr) {
-    if (const char* ordering = std::getenv("FORMWORK_CHOLMOD_ORDERING")) {
-      const std::string name = ordering;
-      common_.nmethods = 1;
-      common_.method[0].ordering = name == "metis"    ? CHOLMOD_METIS
-                                   : name == "nesdis" ? CHOLMOD_NESDIS
-                                   : name == "amd"    ? CHOLMOD_AMD
-                                                      : CHOLMOD_AMD;
-      if (name == "all") common_.nmethods = 9;
-      if (name == "default") common_.nmethods = 0;
-    }
-    factor_ = cholmod_analyze(&jtj, &common_);
+    factor_ = Analyze(&jtj);
     if (factor_ == nullptr) {
       result.error = "CHOLMOD could not analyse J^T J (status " +
                      std::to_string(common_.status) + ")";
@@ -102,8 +155,9 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
     }
     ++symbolic_factorizations_;
     if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
-      std::fprintf(stderr, "cholmod: n %d nnz(upper) %zu lnz %.0f flops %.3g ordering %d super %d\n", n,
-                   row_indices_.size(), common_.lnz, common_.fl, factor_->ordering, factor_->is_super);
+      std::fprintf(stderr, "cholmod: n %d nnz(upper) %zu lnz %.0f flops %.3g ordering %d analysis %.3f s\n", n,
+                   row_indices_.size(), common_.lnz, common_.fl, factor_->ordering,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
   }
 

@@ -24,9 +24,13 @@ class CholmodNormalEquations {
   CholmodNormalEquations& operator=(const CholmodNormalEquations&) = delete;
 
   /// The pattern of the upper triangle of J^T J, n x n in compressed columns with sorted row
-  /// indices that include every diagonal entry. Copied; discards any previous analysis.
+  /// indices that include every diagonal entry. `block_starts` (optional) gives the first
+  /// column of each parameter block and n last: columns of one block share their pattern,
+  /// which lets the fill-reducing ordering work on the much smaller block graph. Copied;
+  /// discards any previous analysis.
   void SetPattern(int n, const std::vector<int>& column_starts,
-                  const std::vector<int>& row_indices);
+                  const std::vector<int>& row_indices,
+                  const std::vector<int>& block_starts = {});
 
   struct Result {
     bool ok = false;
@@ -45,11 +49,17 @@ class CholmodNormalEquations {
   int numeric_factorizations() const { return numeric_factorizations_; }
 
  private:
+  /// Below this many parameter blocks CHOLMOD's default ordering (AMD) is used.
+  static constexpr int kMinBlocksForMetis = 2000;
+
+  cholmod_factor* Analyze(cholmod_sparse* jtj);
+
   cholmod_common common_;
   cholmod_factor* factor_ = nullptr;
   int n_ = 0;
   std::vector<int> column_starts_;
   std::vector<int> row_indices_;
+  std::vector<int> block_starts_;
   int num_threads_ = 1;
   int symbolic_factorizations_ = 0;
   int numeric_factorizations_ = 0;

@@ -35,7 +35,7 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
   evaluator.SetGroups(groups);
   CholmodNormalEquations normal_equations(options.num_threads);
   normal_equations.SetPattern(evaluator.num_columns(), evaluator.column_starts(),
-                              evaluator.row_indices());
+                              evaluator.row_indices(), evaluator.block_starts());
 
   std::vector<double> x;  // the last accepted iterate (ambient coordinates)
   free.Save(&x);

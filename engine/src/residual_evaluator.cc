@@ -137,6 +137,8 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
     }
   }
   plus_jacobians_.assign(static_cast<size_t>(plus_size), 0.0);
+  block_starts_ = block_column;
+  block_starts_.push_back(num_columns_);
 
   // Residual blocks and, per free block, the free blocks it meets in some residual block
   // with a column <= its own: the block rows of its column of the upper triangle.

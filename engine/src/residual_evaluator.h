@@ -44,6 +44,8 @@ class ResidualEvaluator {
   int num_columns() const { return num_columns_; }
   const std::vector<int>& column_starts() const { return column_starts_; }
   const std::vector<int>& row_indices() const { return row_indices_; }
+  /// The first column of each free parameter block, then num_columns().
+  const std::vector<int>& block_starts() const { return block_starts_; }
 
   /// F = sum r^2 (twice Ceres' cost, loss functions applied as Ceres does) at the blocks'
   /// current values; +infinity if a cost function returns false or anything is not finite.
@@ -115,6 +117,7 @@ class ResidualEvaluator {
   int num_columns_ = 0;
   std::vector<int> column_starts_;
   std::vector<int> row_indices_;
+  std::vector<int> block_starts_;
 
   std::vector<Block> blocks_;
   std::vector<ParameterRef> parameters_;

@@ -467,4 +467,31 @@ TEST(GaussNewton, StepMatchesCeresJacobianWithLossFunctionsAndManifolds) {
   EXPECT_EQ(points[4], constant);
 }
 
+// Above 2000 parameter blocks CHOLMOD's ordering is computed by METIS on the block graph
+// (cholmod_normal_equations.cc), and the evaluator splits the residual blocks over threads:
+// one and two threads must take the same steps (up to summation order) with one analysis.
+TEST(GaussNewton, LargeProblemGivesTheSameStepsOnOneAndTwoThreads) {
+  std::vector<SolverSummary> summaries;
+  for (int threads : {1, 2}) {
+    SpringLattice lattice(26, 26, 3, 0.8, 0.5, 0.35);
+    ASSERT_GE(lattice.num_vertices, 2000);
+    SolverOptions options;
+    options.max_iterations = 6;
+    options.num_threads = threads;
+    summaries.push_back(formwork::Solve(lattice.problem, options));
+    Print(threads == 1 ? "large lattice, 1 thread" : "large lattice, 2 threads", summaries.back());
+    EXPECT_EQ(summaries.back().symbolic_factorizations, 1);
+    ExpectFiniteReports(summaries.back());
+  }
+  ASSERT_EQ(summaries[0].iterations_report.size(), summaries[1].iterations_report.size());
+  for (size_t i = 0; i < summaries[0].iterations_report.size(); ++i) {
+    const auto& a = summaries[0].iterations_report[i];
+    const auto& b = summaries[1].iterations_report[i];
+    EXPECT_NEAR(a.cost, b.cost, 1e-10 * a.cost) << "iteration " << i;
+    EXPECT_EQ(a.step_size, b.step_size) << "iteration " << i;
+    EXPECT_EQ(a.regularization, 0.0);
+  }
+  EXPECT_LT(summaries[0].final_cost, 0.5 * summaries[0].initial_cost);
+}
+
 }  // namespace
