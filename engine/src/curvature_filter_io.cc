@@ -145,7 +145,18 @@ CurvatureProcessingSpec ParseCurvatureProcessingSpec(const Json& document, const
   if (spec.layers.empty()) root.Fail("no targets: give 'filters' (a list, may be empty) or 'scales'");
   if (root.Has("solver")) {
     const Entry s = root.Child("solver");
-    s.RequireObject({"max_iterations", "function_tolerance", "reinitializations", "threads"});
+    s.RequireObject({"minimizer", "max_iterations", "function_tolerance", "reinitializations", "threads"});
+    if (s.Has("minimizer")) {
+      const Entry e = s.Child("minimizer");
+      const std::string name = e.String();
+      if (name == "gauss_newton") {
+        spec.solver.minimizer = SolverOptions::Minimizer::kGaussNewton;
+      } else if (name == "levenberg_marquardt") {
+        spec.solver.minimizer = SolverOptions::Minimizer::kLevenbergMarquardt;
+      } else {
+        e.Fail(fmt::format("unknown minimizer '{}' (expected gauss_newton or levenberg_marquardt)", name));
+      }
+    }
     if (s.Has("max_iterations")) {
       spec.solver.max_iterations = s.Child("max_iterations").Integer();
       if (spec.solver.max_iterations < 0) s.Child("max_iterations").Fail("must not be negative");

@@ -119,7 +119,8 @@ CurvatureTargets LayerTargets(const Mesh& mesh, const CurvatureLayer& layer);
 /// Builds a spec from a curvature filters document:
 /// {"fixed": [vertex selectors], "filters": [filters], "scales": [{"radius", "weight",
 /// "filters"}], "weights": {"conformal", "areal", "curvature", "position"}, "solver":
-/// {"max_iterations", "function_tolerance", "reinitializations", "threads"}, "description"}.
+/// {"minimizer", "max_iterations", "function_tolerance", "reinitializations", "threads"},
+/// "description"}.
 /// "filters" is the barycentric layer (weight weights.curvature, default 1); each "scales"
 /// entry one more layer. A filter is {"type", "region": vertex selector, ...its parameters}.
 /// Throws formwork::Error with one line naming `source`, the entry ("filters[1] (scale).kappa1")
