@@ -60,6 +60,10 @@ TEST(Figure3_3, DominantConformalScalesTheSphere) {
   EXPECT_NEAR(mean_radius, 1.0 / 3.0, 0.02);
 }
 
+// Not converged after 10 steps (the line search takes 1/4 .. 1/8 steps): F falls another 4.6
+// times by step 30 while the sphere keeps stretching along its axis (height 4.7 -> 5.4). The
+// length error on the way: 0.83% at step 10, 1.2% at 15, 0.60% at 30 (with k = 100: 0.72% at
+// 15), so the 1% holds at 10 steps with a thin margin.
 TEST(Figure3_3, DominantArealConstrictsTheSphere) {
   const Mesh sphere = Sphere();
   const DeformationResult result = Deform(sphere, ThirdOfTheLength(sphere, 1e-5, 1, 1e-5, 0.0, 10), Plugins());
