@@ -37,6 +37,7 @@
 #include <vtkTextProperty.h>
 #include <vtkWindowToImageFilter.h>
 
+#include "display_connection.h"
 #include "formwork/curvature_field.h"
 #include "formwork/error.h"
 #include "formwork/geometry.h"
@@ -158,7 +159,9 @@ double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const 
     throw Error(path, fmt::format("image size {}x{} is too small", options.width, options.height));
   }
   RequireWritableTarget(path);
-  RequireDisplay(path);
+  // Declared before the window, so the window is destroyed (and releases its OpenGL context)
+  // while the connection is still open.
+  const DisplayConnection display(path);
   const double range = options.range > 0
                            ? options.range
                            : SymmetricColourRange(values, options.mask, options.range_percentile);
@@ -220,6 +223,7 @@ double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const 
   renderer->GetActiveCamera()->Zoom(1.2);
 
   vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(display.id());
   window->SetOffScreenRendering(1);
   window->SetSize(options.width, options.height);
   window->AddRenderer(renderer);
@@ -274,7 +278,7 @@ void RenderHistogram(const Histogram& histogram, const std::string& path,
     throw Error(path, fmt::format("image size {}x{} is too small", options.width, options.height));
   }
   RequireWritableTarget(path);
-  RequireDisplay(path);
+  const DisplayConnection display(path);  // before the window: see RenderScalarField
   const int bins = static_cast<int>(histogram.counts.size());
   const double width = (histogram.max - histogram.min) / bins;
   vtkNew<vtkTable> table;
@@ -326,6 +330,7 @@ void RenderHistogram(const Histogram& histogram, const std::string& path,
   renderer->SetBackground(1.0, 1.0, 1.0);
   renderer->AddActor(actor);
   vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(display.id());
   window->SetOffScreenRendering(1);
   window->SetSize(options.width, options.height);
   window->AddRenderer(renderer);

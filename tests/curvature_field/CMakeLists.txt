@@ -26,8 +26,11 @@ set(_checker ${PROJECT_SOURCE_DIR}/tests/gui/check_screenshot.py)
 # Removing the previous PNGs first keeps the checks from passing on stale files.
 add_test(NAME curvature_field.render.clean
          COMMAND ${CMAKE_COMMAND} -E rm -f ${_render} ${_histogram})
+# -n 173: xvfb-run -a searches upwards from that display number. Other builds on the same
+# machine start at the default 99, where concurrent xvfb-runs can pick the same number and
+# one of them then talks to a server that goes away mid-render.
 add_test(NAME curvature_field.render
-         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+         COMMAND ${FORMWORK_XVFB_RUN} -a -n 173 -s "-screen 0 1280x800x24"
                  $<TARGET_FILE:formwork> curvature ${FORMWORK_MESH_DIR}/fandisk.off --scale 2
                  --quantity mean --render ${_render} --histogram ${_histogram} --size 800x600)
 add_test(NAME curvature_field.render.check
