@@ -79,7 +79,7 @@ int RunCurvatureProcessing(const CurvatureProcessingCliOptions& options, const s
     std::cout << report.dump(2) << "\n";
   } else {
     std::cout << fmt::format("sigma {:.4f} after {} iterations in {} solves, {:.2f} s ({})\n", result.sigma,
-                             result.iterations, result.deformation.solves, result.seconds,
+                             result.iterations, result.solves, result.seconds,
                              result.deformation.summary.termination);
     for (size_t k = 0; k < result.layers.size(); ++k) {
       const CurvatureLayerOutcome& o = result.layers[k];

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "formwork/curvature_field.h"
 #include "formwork/curvature_tensor.h"
 #include "formwork/error.h"
 
@@ -22,36 +23,9 @@ Eigen::VectorXd CurvatureTargets::Interleaved() const {
   return out;
 }
 
-double MeanOneRingRadius(const Mesh& mesh) {
-  const FaceIndices faces = mesh.faces();
-  const Positions x = mesh.positions();
-  const int n = mesh.num_vertices();
-  // Sum of incident edge lengths and their count per vertex; each edge is seen from its two
-  // faces (once on a boundary), which weighs every incident edge equally within a closed ring.
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(n), count = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = faces(f, k), b = faces(f, (k + 1) % 3);
-      const double length = (x.row(a) - x.row(b)).norm();
-      sum[a] += length;
-      sum[b] += length;
-      count[a] += 1;
-      count[b] += 1;
-    }
-  }
-  double total = 0;
-  int vertices = 0;
-  for (int v = 0; v < n; ++v) {
-    if (count[v] == 0) continue;
-    total += sum[v] / count[v];
-    ++vertices;
-  }
-  return vertices > 0 ? total / vertices : 0.0;
-}
-
 CurvatureTargets MeshCurvatureTargets(const Mesh& mesh, double radius) {
   CurvatureOptions options;
-  options.radius = radius * MeanOneRingRadius(mesh);
+  options.radius = radius * AverageOneRingRadius(mesh);
   const PrincipalCurvatureField field = EstimatePrincipalCurvatures(mesh, options);
   return {field.kappa1, field.kappa2};
 }
@@ -148,7 +122,7 @@ void ApplyCurvatureFilter(const Mesh& mesh, const CurvatureFilter& filter, Curva
     if (!(filter.sigma_spatial > 0) || !(filter.sigma_curvature > 0)) {
       throw Error(filter.label, "sigma_spatial and sigma_curvature must be positive");
     }
-    const double unit = MeanOneRingRadius(mesh);
+    const double unit = AverageOneRingRadius(mesh);
     const double sigma_spatial = filter.sigma_spatial * unit;
     // N_i: the vertices within two spatial deviations (phi_c < 0.14 beyond), connected to i
     // through the ball so that a thin part's other side does not leak in.

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "formwork/curvature_field.h"
 #include "formwork/curvature_tensor.h"
 #include "formwork/error.h"
 #include "formwork/geometry.h"
@@ -22,7 +23,7 @@ double WeightedSquaredDistance(const Eigen::VectorXd& areas, const CurvatureTarg
 }
 
 // Radius of B in the mesh's length units for a layer radius in one-ring radii.
-double AbsoluteRadius(const Mesh& mesh, double radius) { return radius * MeanOneRingRadius(mesh); }
+double AbsoluteRadius(const Mesh& mesh, double radius) { return radius * AverageOneRingRadius(mesh); }
 
 CurvatureTargets CurvaturesAt(const Mesh& mesh, double absolute_radius) {
   CurvatureOptions options;
@@ -103,16 +104,52 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
     originals.push_back(CurvaturesAt(mesh, AbsoluteRadius(mesh, layer.radius)));
     targets.push_back(ApplyCurvatureFilters(mesh, layer.filters, originals.back()));
   }
-  const DeformationSetup setup = CurvatureDeformationSetup(mesh, spec, targets);
-  const auto solve_start = std::chrono::steady_clock::now();
-  result.deformation = Deform(mesh, setup, registry);
-  result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count();
-  result.mesh = mesh;
-  result.mesh.SetPositions(result.deformation.positions);
-  result.iterations = result.deformation.total_iterations;
-
   // A_vi of (3.23) are the original model's barycentric areas, as in E_pc (3.12).
   const Eigen::VectorXd areas = BarycentricVertexAreas(mesh);
+  // Combined (3.23) over the layers of a candidate surface.
+  auto score = [&](const Mesh& candidate) {
+    double remaining = 0, initial = 0;
+    for (size_t k = 0; k < spec.layers.size(); ++k) {
+      const CurvatureTargets achieved = CurvaturesAt(candidate, AbsoluteRadius(mesh, spec.layers[k].radius));
+      remaining += WeightedSquaredDistance(areas, targets[k], achieved);
+      initial += WeightedSquaredDistance(areas, targets[k], originals[k]);
+    }
+    return initial > 0 ? 1.0 - remaining / initial
+                       : (remaining > 0 ? -std::numeric_limits<double>::infinity() : 1.0);
+  };
+
+  // The re-initialization of 3.4, run here rather than inside Deform so that it stops at
+  // convergence: each round solves once with the metric energies (and the weak soft positions,
+  // which only hold off rigid drift) re-initialized on the previous round's result, the
+  // curvature targets unchanged; a round that does not raise sigma is discarded and ends the
+  // iteration. Without this, a conflict between targets and metric can let the metric drift
+  // round after round away from the targets (kappa2 -> -kappa2 on the tube of the tests: 0.83
+  // after one solve, -0.55 after three).
+  DeformationSetup setup = CurvatureDeformationSetup(mesh, spec, targets);
+  setup.reinitializations = 0;
+  const auto solve_start = std::chrono::steady_clock::now();
+  Mesh current = mesh;
+  double best = -std::numeric_limits<double>::infinity();
+  result.solves = 0;
+  for (int round = 0; round <= spec.reinitializations; ++round) {
+    DeformationResult deformation = Deform(current, setup, registry);
+    ++result.solves;
+    result.iterations += deformation.total_iterations;
+    Mesh candidate = mesh;
+    candidate.SetPositions(deformation.positions);
+    const double sigma = score(candidate);
+    const std::string& termination = deformation.summary.termination;
+    const bool stopped = termination == "cancelled" || termination.rfind("failed", 0) == 0;
+    if (round > 0 && !(sigma > best)) break;
+    best = sigma;
+    result.kept_solves = round + 1;
+    result.deformation = std::move(deformation);
+    current = std::move(candidate);
+    if (stopped) break;
+  }
+  result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count();
+  result.mesh = current;
+
   double remaining = 0, initial = 0;
   for (size_t k = 0; k < spec.layers.size(); ++k) {
     CurvatureLayerOutcome o;
@@ -148,7 +185,8 @@ nlohmann::json CurvatureProcessingResult::ToJson() const {
   json["iterations"] = iterations;
   json["seconds"] = seconds;
   json["solve_seconds"] = solve_seconds;
-  json["solves"] = deformation.solves;
+  json["solves"] = solves;
+  json["kept_solves"] = kept_solves;
   json["converged"] = deformation.summary.converged;
   json["termination"] = deformation.summary.termination;
   json["final_cost"] = deformation.summary.final_cost;

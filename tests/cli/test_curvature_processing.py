@@ -29,9 +29,9 @@ def test_processing_writes_mesh_and_report(tmp_path):
     assert "sigma" in result.stdout and f"wrote {out}" in result.stdout
     assert out.exists()
     data = json.loads(report.read_text())
-    for key in ("sigma", "iterations", "seconds", "solves", "layers", "converged", "termination"):
+    for key in ("sigma", "iterations", "seconds", "solves", "kept_solves", "layers", "converged", "termination"):
         assert key in data, key
-    assert data["solves"] == 2
+    assert data["solves"] == 2 and data["kept_solves"] in (1, 2)
     assert data["iterations"] > 0
     # The targets are partly met: better than the unchanged mesh, not beyond exact.
     assert 0.3 < data["sigma"] <= 1.0

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "formwork/curvature_field.h"
 #include "formwork/curvature_tensor.h"
 #include "formwork/error.h"
 #include "formwork/generators.h"
@@ -185,7 +186,7 @@ TEST(CurvatureFilter, BilateralMatchesEquation322AndKeepsASharpStep) {
   f.sigma_curvature = 100.0;
   CurvatureTargets blurred = step;
   ApplyCurvatureFilter(field.mesh, f, blurred);
-  const double unit = MeanOneRingRadius(field.mesh);
+  const double unit = AverageOneRingRadius(field.mesh);
   const double s = f.sigma_spatial * unit;
   const std::vector<std::vector<int>> balls = CurvatureRegions(field.mesh, 2 * s);
   int crossing = 0;
@@ -237,17 +238,6 @@ TEST(CurvatureFilter, CrossScaleTakesTheCoarseCurvaturesOfTheMesh) {
   const CurvatureTargets coarse_noisy = MeshCurvatureTargets(noisy, 4.0);
   auto spread = [](const Eigen::VectorXd& k) { return std::sqrt((k.array() - k.mean()).square().mean()); };
   EXPECT_LT(spread(coarse_noisy.kappa1), 0.5 * spread(fine_noisy.kappa1));
-}
-
-TEST(CurvatureFilter, MeanOneRingRadiusOfAUniformGrid) {
-  // Unit grid of 1 x 1 cells: interior vertices see 4 axis edges of length 1 and 2 diagonals of
-  // sqrt(2), each edge counted from both of its faces, so the mean is (4 + 2 sqrt 2) / 6 there.
-  const Mesh grid = MakePlaneGrid(20.0, 20.0, 20, 20);
-  EXPECT_GT(MeanOneRingRadius(grid), 1.0);
-  EXPECT_LT(MeanOneRingRadius(grid), std::sqrt(2.0));
-  Mesh big = grid;
-  big.SetPositions(grid.positions() * 1000.0);
-  EXPECT_NEAR(MeanOneRingRadius(big), 1000.0 * MeanOneRingRadius(grid), 1e-9);
 }
 
 // The filters file.

@@ -99,7 +99,7 @@ CurvatureProcessingResult RunRow(const Mesh& mesh, const std::vector<int>& fixed
   };
   const CurvatureProcessingResult result = ProcessCurvature(mesh, spec, Plugins());
   std::cout << row.name << ": sigma " << result.sigma << " (thesis " << row.thesis << "), "
-            << result.iterations << " iterations in " << result.deformation.solves << " solves, "
+            << result.iterations << " iterations in " << result.solves << " solves, "
             << result.seconds << " s, " << mesh.num_vertices() << " vertices; target kappa1 mean "
             << result.layers[0].target1.mean << " achieved " << result.layers[0].achieved1.mean
             << ", target kappa2 mean " << result.layers[0].target2.mean << " achieved "
@@ -168,8 +168,9 @@ TEST(CurvatureProcessing, Table31RowsOnTheRevolutionModel) {
       {{"kappa1,2 -> 1.5", 0.999, {Constant(1.5, 1.5)}}, 0.9 * 0.999},
       // Below 0.9 of the thesis: negating kappa2 turns the bulges into saddles and the neck into
       // a bulge, i.e. it inverts the profile while the circumferential curvature 1/r must stay
-      // consistent with the radius; the metric regularization resists (measured 0.677).
-      {{"kappa2 -> -kappa2", 0.988, {Negate2()}}, 0.65},
+      // consistent with the radius; the metric regularization resists (measured 0.825 after the
+      // first solve; re-initialization rounds lower it and are discarded).
+      {{"kappa2 -> -kappa2", 0.988, {Negate2()}}, 0.79},
   };
   for (const Expectation& e : rows) {
     const CurvatureProcessingResult result = RunRow(model.mesh, model.fixed, e.row);

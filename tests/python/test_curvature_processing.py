@@ -14,7 +14,8 @@ def test_sphere_grows_towards_halved_curvature():
         "filters": [{"type": "scale", "kappa1": 0.5, "kappa2": 0.5}],
         "solver": {"reinitializations": 2}})
     assert isinstance(mesh, formwork.Mesh) and mesh.num_vertices == sphere.num_vertices
-    assert report["solves"] == 3
+    # Up to three solves; a re-initialization round that does not raise sigma ends them.
+    assert 1 <= report["kept_solves"] <= report["solves"] <= 3
     assert report["sigma"] > 0.9
     radii = np.linalg.norm(mesh.vertices - mesh.vertices.mean(axis=0), axis=1)
     assert np.median(radii) > 0.8

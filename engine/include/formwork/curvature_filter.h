@@ -93,12 +93,10 @@ struct CurvatureProcessingSpec {
   }();
 };
 
-/// The average one-ring radius of a mesh: the mean over vertices with neighbours of the mean
-/// distance to their one-ring neighbours. The unit of filter radii and spatial sigmas.
-double MeanOneRingRadius(const Mesh& mesh);
-
-/// The input mesh's principal curvatures at scale `radius` (multiples of the average one-ring
-/// radius, 0 = barycentric) as targets: the start of each layer's filter list.
+/// The input mesh's principal curvatures at scale `radius` (multiples of AverageOneRingRadius of
+/// curvature_field.h, the unit of all filter radii and spatial sigmas; 0 = barycentric) as
+/// targets: the start of each layer's filter list. B is the connected part of the ball, the
+/// region energy.curvature uses (CurvatureRegions), so a layer's targets and its energy agree.
 CurvatureTargets MeshCurvatureTargets(const Mesh& mesh, double radius);
 
 /// Applies one filter to `targets` (both `#V`) in place; `mesh` is the input mesh (positions

@@ -53,25 +53,30 @@ struct CurvatureProcessingResult {
   /// one layer's sigma in single-scale processing.
   double sigma = 0;
   std::vector<CurvatureLayerOutcome> layers;
-  DeformationResult deformation;
+  DeformationResult deformation;  ///< of the last kept solve
   int iterations = 0;     ///< Gauss-Newton iterations over all solves
+  int solves = 0;         ///< solves performed: 1 + re-initializations tried
+  /// Solves whose result was kept: a re-initialization round that does not raise sigma is
+  /// discarded and ends the iteration (3.4 "until convergence").
+  int kept_solves = 0;
   double seconds = 0;     ///< wall time of the whole processing (targets, solves, scoring)
   double solve_seconds = 0;  ///< of the solves alone
   int num_vertices = 0, num_fixed = 0;
 
   /// The report of `formwork curvature --report`: sigma, iterations, seconds, solve_seconds,
-  /// solves, converged, termination, vertices, fixed, layers [{radius, weight, sigma, original,
+  /// solves, kept_solves, converged, termination, vertices, fixed, layers [{radius, weight, sigma, original,
   /// target, achieved: {kappa1, kappa2: {min, max, mean, rms}}, error}], final_cost.
   nlohmann::json ToJson() const;
 };
 
-/// The DeformationSetup `ProcessCurvature` solves: one "curvature" constraint per layer (its
-/// targets interleaved), weights conformal / areal / position of `spec`, fixed vertices,
+/// The DeformationSetup of one solve of `ProcessCurvature`: one "curvature" constraint per layer
+/// (its targets interleaved), weights conformal / areal / position of `spec`, fixed vertices,
 /// reinitializations and solver options. `targets` holds one entry per layer.
 DeformationSetup CurvatureDeformationSetup(const Mesh& mesh, const CurvatureProcessingSpec& spec,
                                            const std::vector<CurvatureTargets>& targets);
 
-/// Computes each layer's targets on `mesh`, reconstructs, and scores. Energy blocks come from
+/// Computes each layer's targets on `mesh`, reconstructs with up to `spec.reinitializations`
+/// re-initialization rounds (3.4), stopping early when a round does not raise sigma, and scores. Energy blocks come from
 /// `registry` (energy.curvature, energy.conformal, energy.areal, energy.position). Throws
 /// formwork::Error if a block is missing or the spec has no layer.
 CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProcessingSpec& spec,
