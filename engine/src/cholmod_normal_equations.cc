@@ -19,18 +19,37 @@ namespace {
 // the alternatives system selects; with libopenblas0-pthread that is OpenBLAS, which by default
 // starts one thread per core and keeps them spinning after each call, so they compete with the
 // evaluator's own threads. Looked up at run time: with another BLAS (ATLAS, the reference BLAS)
-// the symbol is absent and nothing is changed. FORMWORK_BLAS_THREADS overrides (benchmarks).
-void SetBlasThreads(int num_threads) {
-  using SetThreads = void (*)(int);
-  static const SetThreads set_threads =
-      reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
-  if (set_threads == nullptr) return;
-  if (const char* forced = std::getenv("FORMWORK_BLAS_THREADS")) {
-    const int value = std::atoi(forced);
-    if (value > 0) num_threads = value;
+// the symbols are absent and nothing is changed. The setting is process-wide, so the caller's
+// value is restored when the factorization is done. FORMWORK_BLAS_THREADS overrides
+// (benchmarks).
+class ScopedBlasThreads {
+ public:
+  explicit ScopedBlasThreads(int num_threads) {
+    using SetThreads = void (*)(int);
+    using GetThreads = int (*)();
+    static const SetThreads set_threads =
+        reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    static const GetThreads get_threads =
+        reinterpret_cast<GetThreads>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    if (set_threads == nullptr || get_threads == nullptr) return;
+    if (const char* forced = std::getenv("FORMWORK_BLAS_THREADS")) {
+      const int value = std::atoi(forced);
+      if (value > 0) num_threads = value;
+    }
+    set_ = set_threads;
+    previous_ = get_threads();
+    if (previous_ != num_threads) set_(std::max(1, num_threads));
   }
-  set_threads(std::max(1, num_threads));
-}
+  ~ScopedBlasThreads() {
+    if (set_ != nullptr && previous_ > 0) set_(previous_);
+  }
+  ScopedBlasThreads(const ScopedBlasThreads&) = delete;
+  ScopedBlasThreads& operator=(const ScopedBlasThreads&) = delete;
+
+ private:
+  void (*set_)(int) = nullptr;
+  int previous_ = 0;
+};
 
 }  // namespace
 
@@ -145,7 +164,7 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
   jtj.sorted = 1;
   jtj.packed = 1;
 
-  SetBlasThreads(num_threads_);
+  const ScopedBlasThreads blas_threads(num_threads_);
   if (factor_ == nullptr) {
     factor_ = Analyze(&jtj);
     if (factor_ == nullptr) {
