@@ -84,6 +84,7 @@ Runner AddDeformCommand(CLI::App& app) {
     MeshWriteOptions write_options;
     write_options.allow_overwrite = options->overwrite;
     WriteMesh(deformed, options->out, write_options);
+    for (const std::string& warning : result.warnings) std::cerr << "formwork deform: warning: " << warning << "\n";
     const nlohmann::json report = result.ToJson();
     if (!options->report.empty()) WriteTextAtomically(options->report, report.dump(2) + "\n", options->overwrite);
     if (options->json) {

@@ -5,6 +5,7 @@
 
 #include <ceres/problem.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -13,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "formwork/error.h"
+#include "formwork/geometry.h"
 
 namespace formwork {
 
@@ -163,6 +165,25 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
   }
 
   DeformationResult result;
+  // Inputs that are not errors but that a user would want to hear about.
+  for (const DeformationConstraint& c : setup.constraints) {
+    if (c.type != "position" || !c.soft) continue;
+    const auto held = std::count_if(c.vertices.begin(), c.vertices.end(), [&](int v) { return hard[v]; });
+    if (held > 0) {
+      result.warnings.push_back(fmt::format("{}: {} of its {} vertices are held by hard constraints; "
+                                            "the soft position has no effect there",
+                                            c.label, held, c.vertices.size()));
+    }
+  }
+  {
+    const Eigen::VectorXd areas = FaceAreas(reference_in);
+    const double threshold = 1e-14 * ComputeBoundingBox(reference_in).diagonal().squaredNorm();
+    const auto degenerate = (areas.array() <= threshold).count();
+    if (degenerate > 0) {
+      result.warnings.push_back(fmt::format("the mesh has {} zero-area faces; they carry no areal or "
+                                            "conformal energy", degenerate));
+    }
+  }
   Mesh reference = reference_in;  // re-initialization (3.4) replaces its geometry
   Positions x = undeformed;
   std::vector<ScalarConstraint> scalars;
@@ -294,6 +315,7 @@ nlohmann::json DeformationResult::ToJson() const {
   json["seconds"] = summary.seconds;
   json["minimizer"] = summary.minimizer;
   json["solves"] = solves;
+  json["warnings"] = warnings;
   json["initial_cost"] = summary.initial_cost;
   json["final_cost"] = summary.final_cost;
   json["symbolic_factorizations"] = summary.symbolic_factorizations;

@@ -171,6 +171,14 @@ TEST(Deformation, RefusesConflictingHardConstraints) {
   // Holding a fixed vertex where it is (no translation) is no conflict.
   setup.constraints[0].translate.setZero();
   EXPECT_NO_THROW(Deform(grid, setup, Plugins()));
+  // A soft position on a fixed vertex is allowed, but the report says it does nothing there.
+  setup.constraints[0].soft = true;
+  setup.constraints[0].translate = Eigen::Vector3d(0, 0, 1);
+  const DeformationResult result = Deform(grid, setup, Plugins());
+  ASSERT_EQ(result.warnings.size(), 1u);
+  EXPECT_EQ(result.warnings[0], "constraints[0] (position): 1 of its 2 vertices are held by hard "
+                                "constraints; the soft position has no effect there");
+  EXPECT_EQ(result.ToJson()["warnings"].size(), 1u);
 }
 
 TEST(Deformation, NamesAMissingEnergyBlock) {

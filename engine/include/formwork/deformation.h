@@ -35,6 +35,9 @@ struct DeformationResult {
   int solves = 1;         ///< 1 + re-initializations performed
   int total_iterations = 0;  ///< iterations summed over all solves
   std::vector<ConstraintOutcome> constraints;
+  /// One line each: inputs that are allowed but probably not meant (a soft position on a
+  /// vertex a hard constraint holds, zero-area faces that carry no energy).
+  std::vector<std::string> warnings;
 
   /// The report of `formwork deform --report`: converged, iterations, seconds, minimizer,
   /// termination, initial_cost, final_cost, constraints [{type, label, target, initial,
