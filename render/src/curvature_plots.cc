@@ -159,9 +159,7 @@ double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const 
     throw Error(path, fmt::format("image size {}x{} is too small", options.width, options.height));
   }
   RequireWritableTarget(path);
-  // Declared before the window, so the window is destroyed (and releases its OpenGL context)
-  // while the connection is still open.
-  const DisplayConnection display(path);
+  void* const display = SharedDisplayConnection(path);
   const double range = options.range > 0
                            ? options.range
                            : SymmetricColourRange(values, options.mask, options.range_percentile);
@@ -223,7 +221,7 @@ double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const 
   renderer->GetActiveCamera()->Zoom(1.2);
 
   vtkNew<vtkRenderWindow> window;
-  window->SetDisplayId(display.id());
+  window->SetDisplayId(display);
   window->SetOffScreenRendering(1);
   window->SetSize(options.width, options.height);
   window->AddRenderer(renderer);
@@ -278,7 +276,7 @@ void RenderHistogram(const Histogram& histogram, const std::string& path,
     throw Error(path, fmt::format("image size {}x{} is too small", options.width, options.height));
   }
   RequireWritableTarget(path);
-  const DisplayConnection display(path);  // before the window: see RenderScalarField
+  void* const display = SharedDisplayConnection(path);
   const int bins = static_cast<int>(histogram.counts.size());
   const double width = (histogram.max - histogram.min) / bins;
   vtkNew<vtkTable> table;
@@ -330,7 +328,7 @@ void RenderHistogram(const Histogram& histogram, const std::string& path,
   renderer->SetBackground(1.0, 1.0, 1.0);
   renderer->AddActor(actor);
   vtkNew<vtkRenderWindow> window;
-  window->SetDisplayId(display.id());
+  window->SetDisplayId(display);
   window->SetOffScreenRendering(1);
   window->SetSize(options.width, options.height);
   window->AddRenderer(renderer);

@@ -6,6 +6,7 @@
 #include "formwork/render/curvature_plots.h"
 
 #include <cstdlib>
+#include <mutex>
 #include <string>
 
 #include "formwork/error.h"
@@ -14,35 +15,27 @@
 
 namespace formwork::render {
 
-namespace {
-
-constexpr const char* kHint =
-    "; run under xvfb-run -a -s '-screen 0 1280x800x24' (Debian's VTK renders through X11 only)";
-
-Display* OpenDisplayOrThrow(const std::string& where) {
+void* SharedDisplayConnection(const std::string& where) {
+  static const char* const kHint =
+      "; run under xvfb-run -a -s '-screen 0 1280x800x24' (Debian's VTK renders through X11 only)";
+  static std::mutex mutex;
+  static Display* shared = nullptr;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (shared != nullptr) return shared;
   const char* display = std::getenv("DISPLAY");
   if (display == nullptr || *display == '\0') {
     throw Error(where, std::string("cannot render: no X display (DISPLAY is unset)") + kHint);
   }
   // VTK's X11 window aborts the process when the server cannot be reached; asking Xlib first
   // turns that into an error message.
-  Display* connection = XOpenDisplay(nullptr);
-  if (connection == nullptr) {
+  shared = XOpenDisplay(nullptr);
+  if (shared == nullptr) {
     throw Error(where, std::string("cannot render: cannot open the X display '") + display + "'" +
                            kHint);
   }
-  return connection;
+  return shared;
 }
 
-}  // namespace
-
-void RequireDisplay(const std::string& where) { XCloseDisplay(OpenDisplayOrThrow(where)); }
-
-DisplayConnection::DisplayConnection(const std::string& where)
-    : display_(OpenDisplayOrThrow(where)) {}
-
-DisplayConnection::~DisplayConnection() {
-  if (display_ != nullptr) XCloseDisplay(static_cast<Display*>(display_));
-}
+void RequireDisplay(const std::string& where) { SharedDisplayConnection(where); }
 
 }  // namespace formwork::render

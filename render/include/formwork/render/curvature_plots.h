@@ -18,8 +18,9 @@
 namespace formwork::render {
 
 /// Throws formwork::Error("<where>: cannot render: ...") with a one-line hint to use xvfb-run
-/// if DISPLAY is unset or the X server it names cannot be opened. Called by every render
-/// function before it touches VTK, whose X11 window would otherwise abort the process.
+/// if DISPLAY is unset or the X server it names cannot be opened. The connection then stays
+/// open for the process's renders (VTK draws on it instead of opening its own, which would
+/// abort the process on failure). Every render function calls it before it touches VTK.
 void RequireDisplay(const std::string& where);
 
 /// Half-width r of the symmetric colour range [-r, r] of a diverging map: the `percentile`-th
