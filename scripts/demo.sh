@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # One command from a fresh clone: install the Debian packages, build, and run the main job on
-# the default data (the Stanford bunny from Debian's libcgal-demo): report on the mesh, list
-# the plugins, and render the bunny to out/bunny00.png.
+# the default data (meshes from Debian's libcgal-demo): report on the bunny, list the plugins,
+# render the bunny to out/bunny00.png, and deform the fandisk (thesis Fig. 3.13: the normal
+# curvature along a section doubled) into out/fandisk_bend.off with its report and a render.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FORMWORK_BUILD_DIR:-$root/build}"
@@ -20,3 +21,10 @@ rm -f "$out/bunny00.png"
 xvfb-run -a -s '-screen 0 1280x800x24' "$build/bin/formwork-gui" "$bunny" \
   --screenshot "$out/bunny00.png"
 echo "wrote $out/bunny00.png"
+fandisk="$build/data/meshes/fandisk.off"
+echo "== formwork deform $fandisk (resources/constraints/fandisk_bend.json)"
+"$build/bin/formwork" deform "$fandisk" --constraints "$root/resources/constraints/fandisk_bend.json" \
+  --out "$out/fandisk_bend.off" --report "$out/fandisk_bend.json" --overwrite --quiet
+xvfb-run -a -s '-screen 0 1280x800x24' "$build/bin/formwork-gui" "$out/fandisk_bend.off" \
+  --screenshot "$out/fandisk_bend.png"
+echo "wrote $out/fandisk_bend.off, $out/fandisk_bend.json and $out/fandisk_bend.png"
