@@ -2,8 +2,6 @@
 // Python binding of curvature-domain shape processing (thesis 3.6):
 // formwork.process_curvature(mesh, filters, progress) -> (Mesh, report). The filters are the
 // curvature filters file's document as a dict.
-#include <exception>
-
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
@@ -17,34 +15,15 @@ void BindCurvatureProcessing(py::module_& m) {
   m.def(
       "process_curvature",
       [](const Mesh& mesh, const py::object& filters_document, const py::object& progress) {
-        // Through JSON text: the dict is validated by exactly the parser of filters files.
-        const std::string text = py::module_::import("json").attr("dumps")(filters_document).cast<std::string>();
-        CurvatureProcessingSpec spec = ParseCurvatureProcessingSpec(nlohmann::json::parse(text), mesh, "filters");
-        std::exception_ptr callback_error;
-        if (!progress.is_none()) {
-          spec.solver.callback = [&progress, &callback_error](const IterationReport& r) {
-            py::gil_scoped_acquire gil;
-            try {
-              py::dict report;
-              report["iteration"] = r.iteration;
-              report["cost"] = r.cost;
-              report["max_gradient"] = r.max_gradient;
-              report["step_size"] = r.step_size;
-              const py::object answer = progress(report);
-              return answer.is_none() || answer.cast<bool>();
-            } catch (...) {
-              // A Python exception must not unwind through the solver: cancel, re-raise below.
-              callback_error = std::current_exception();
-              return false;
-            }
-          };
-        }
+        CurvatureProcessingSpec spec = ParseCurvatureProcessingSpec(PythonToJson(filters_document), mesh, "filters");
+        ProgressBridge bridge(progress);
+        spec.solver.callback = bridge.Callback();
         CurvatureProcessingResult result;
         {
           py::gil_scoped_release release;
           result = ProcessCurvature(mesh, spec, GlobalPluginRegistry());
         }
-        if (callback_error) std::rethrow_exception(callback_error);
+        bridge.RethrowIfFailed();
         return py::make_tuple(result.mesh, JsonToPython(result.ToJson()));
       },
       py::arg("mesh"), py::arg("filters"), py::arg("progress") = py::none(), R"doc(

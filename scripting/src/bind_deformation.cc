@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Python binding of constraint-based deformation: formwork.deform(mesh, setup, progress).
 // The setup is the constraints-file document as a dict (docs/constraints.md).
-#include <exception>
-
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
@@ -16,37 +14,16 @@ void BindDeformation(py::module_& m) {
   m.def(
       "deform",
       [](const Mesh& mesh, const py::object& setup_document, const py::object& progress) {
-        // Through JSON text: the dict is validated by exactly the parser of constraints files.
-        const std::string text = py::module_::import("json").attr("dumps")(setup_document).cast<std::string>();
-        DeformationSetup setup = ParseDeformationSetup(nlohmann::json::parse(text), mesh, "setup");
-        std::exception_ptr callback_error;
-        if (!progress.is_none()) {
-          setup.solver.callback = [&progress, &callback_error](const IterationReport& r) {
-            py::gil_scoped_acquire gil;
-            try {
-              py::dict report;
-              report["iteration"] = r.iteration;
-              report["cost"] = r.cost;
-              report["max_gradient"] = r.max_gradient;
-              report["step_size"] = r.step_size;
-              report["evaluate_seconds"] = r.evaluate_seconds;
-              report["factor_seconds"] = r.factor_seconds;
-              const py::object answer = progress(report);
-              return answer.is_none() || answer.cast<bool>();
-            } catch (...) {
-              // A Python exception must not unwind through the solver: cancel, re-raise below.
-              callback_error = std::current_exception();
-              return false;
-            }
-          };
-        }
+        DeformationSetup setup = ParseDeformationSetup(PythonToJson(setup_document), mesh, "setup");
+        ProgressBridge bridge(progress);
+        setup.solver.callback = bridge.Callback();
         DeformationResult result;
         {
           // Long solves run without the GIL; the callback takes it back for each report.
           py::gil_scoped_release release;
           result = Deform(mesh, setup, GlobalPluginRegistry());
         }
-        if (callback_error) std::rethrow_exception(callback_error);
+        bridge.RethrowIfFailed();
         Mesh deformed = mesh;
         deformed.SetPositions(result.positions);
         return py::make_tuple(deformed, JsonToPython(result.ToJson()));

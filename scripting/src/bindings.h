@@ -3,6 +3,8 @@
 // and the numpy <-> Eigen checks they share. Not a public header.
 #pragma once
 
+#include <exception>
+#include <functional>
 #include <string>
 
 #include <Eigen/Core>
@@ -10,6 +12,7 @@
 #include <pybind11/pybind11.h>
 
 #include "formwork/mesh.h"
+#include "formwork/solver.h"
 
 namespace formwork::python {
 
@@ -46,5 +49,26 @@ py::str Utf8(const std::string& text);
 /// The Python value (dict, list, str, int, float, bool, None) of a JSON document, through its
 /// text and Python's json module: exact, and the same data the CLI prints with --json.
 py::object JsonToPython(const nlohmann::json& json);
+
+/// The JSON document of a Python dict (through Python's json module), so dicts are validated by
+/// exactly the parsers of the corresponding files.
+nlohmann::json PythonToJson(const py::object& object);
+
+/// Bridges a Python progress callable to SolverOptions::callback. The callable gets a dict
+/// (iteration, cost, max_gradient, step_size, evaluate_seconds, factor_seconds) and returns
+/// False to cancel (None or True continue). It runs with the GIL re-acquired; a Python exception
+/// must not unwind through the solver, so it cancels the solve and is kept here: call
+/// RethrowIfFailed() after the solve returns.
+class ProgressBridge {
+ public:
+  explicit ProgressBridge(py::object progress) : progress_(std::move(progress)) {}
+  /// An empty function if there is no callable.
+  std::function<bool(const IterationReport&)> Callback();
+  void RethrowIfFailed() const;
+
+ private:
+  py::object progress_;
+  std::exception_ptr error_;
+};
 
 }  // namespace formwork::python

@@ -104,4 +104,33 @@ py::object JsonToPython(const nlohmann::json& json) {
   return py::module_::import("json").attr("loads")(py::str(text));
 }
 
+nlohmann::json PythonToJson(const py::object& object) {
+  return nlohmann::json::parse(py::module_::import("json").attr("dumps")(object).cast<std::string>());
+}
+
+std::function<bool(const IterationReport&)> ProgressBridge::Callback() {
+  if (progress_.is_none()) return {};
+  return [this](const IterationReport& r) {
+    py::gil_scoped_acquire gil;
+    try {
+      py::dict report;
+      report["iteration"] = r.iteration;
+      report["cost"] = r.cost;
+      report["max_gradient"] = r.max_gradient;
+      report["step_size"] = r.step_size;
+      report["evaluate_seconds"] = r.evaluate_seconds;
+      report["factor_seconds"] = r.factor_seconds;
+      const py::object answer = progress_(report);
+      return answer.is_none() || answer.cast<bool>();
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
+  };
+}
+
+void ProgressBridge::RethrowIfFailed() const {
+  if (error_) std::rethrow_exception(error_);
+}
+
 }  // namespace formwork::python
