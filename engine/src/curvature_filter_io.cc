@@ -91,10 +91,6 @@ std::vector<CurvatureFilter> ParseFilters(const Entry& list, const Mesh& mesh, c
   return filters;
 }
 
-int LineOfOffset(const std::string& text, size_t offset) {
-  offset = std::min(offset, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
-}
 
 }  // namespace
 
@@ -175,22 +171,7 @@ CurvatureProcessingSpec ParseCurvatureProcessingSpec(const Json& document, const
 }
 
 CurvatureProcessingSpec ReadCurvatureProcessingSpec(const std::string& path, const Mesh& mesh) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw Error(path, "cannot open the filters file");
-  std::ostringstream buffer;
-  buffer << stream.rdbuf();
-  const std::string text = buffer.str();
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(path, "the file is empty");
-  Json document;
-  try {
-    document = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    const std::string message = e.what();
-    const size_t colon = message.rfind(": ");
-    throw Error(SourceLocation(path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)),
-                "invalid JSON: " + (colon == std::string::npos ? message : message.substr(colon + 2)));
-  }
-  return ParseCurvatureProcessingSpec(document, mesh, path);
+  return ParseCurvatureProcessingSpec(json_entry::ReadJsonFile(path, "filters file"), mesh, path);
 }
 
 }  // namespace formwork

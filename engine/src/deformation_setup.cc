@@ -172,10 +172,6 @@ DeformationConstraint ParseConstraint(const Entry& entry, const Mesh& mesh, size
   return c;
 }
 
-int LineOfOffset(const std::string& text, size_t offset) {
-  offset = std::min(offset, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
-}
 
 }  // namespace
 
@@ -205,23 +201,7 @@ DeformationSetup ParseDeformationSetup(const Json& document, const Mesh& mesh, c
 }
 
 DeformationSetup ReadDeformationSetup(const std::string& path, const Mesh& mesh) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw Error(path, "cannot open the constraints file");
-  std::ostringstream buffer;
-  buffer << stream.rdbuf();
-  const std::string text = buffer.str();
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(path, "the file is empty");
-  Json document;
-  try {
-    document = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // nlohmann reports a byte offset; users need the line.
-    const std::string message = e.what();
-    const size_t colon = message.rfind(": ");
-    throw Error(SourceLocation(path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)),
-                "invalid JSON: " + (colon == std::string::npos ? message : message.substr(colon + 2)));
-  }
-  return ParseDeformationSetup(document, mesh, path);
+  return ParseDeformationSetup(json_entry::ReadJsonFile(path, "constraints file"), mesh, path);
 }
 
 }  // namespace formwork

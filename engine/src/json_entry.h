@@ -4,7 +4,10 @@
 // constraints file (deformation_setup.cc) and the curvature filters file (curvature_filter_io.cc).
 #pragma once
 
+#include <algorithm>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,6 +23,28 @@ namespace formwork {
 namespace json_entry {
 
 using Json = nlohmann::json;
+
+/// Reads a JSON file; `what` names it in messages ("constraints file"). Throws formwork::Error
+/// for a missing or empty file, and for a syntax error with the line it is on (nlohmann only
+/// reports a byte offset).
+inline Json ReadJsonFile(const std::string& path, const char* what) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw Error(path, std::string("cannot open the ") + what);
+  std::ostringstream buffer;
+  buffer << stream.rdbuf();
+  const std::string text = buffer.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(path, "the file is empty");
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    const size_t offset = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
+    const std::string message = e.what();
+    const size_t colon = message.rfind(": ");
+    throw Error(SourceLocation(path, line),
+                "invalid JSON: " + (colon == std::string::npos ? message : message.substr(colon + 2)));
+  }
+}
 
 // A JSON value together with its place in the document ("constraints[2].patch.sphere"), so
 // every check can say where it failed.
