@@ -54,3 +54,12 @@ pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 add_library(formwork_flann INTERFACE)
 target_include_directories(formwork_flann SYSTEM INTERFACE ${FORMWORK_FLANN_INCLUDE_DIR})
 target_link_libraries(formwork_flann INTERFACE PkgConfig::LZ4)
+
+# stb's image reader and writer (PNG, JPEG): Debian ships the implementations compiled in
+# libstb.so, found through its .pc file.
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# CGAL last: its finder prepends its own find-modules to CMAKE_MODULE_PATH, which breaks plain
+# find_package calls made after it. Header-only; used only inside engine/src/image_mesh.cc (its
+# translation units are slow and large to compile).
+find_package(CGAL 5.5 REQUIRED)

@@ -18,7 +18,7 @@ find_library(FORMWORK_CERES_SHARED_LIBRARY NAMES libceres.so.3 ceres REQUIRED)
 target_link_libraries(formwork_engine
   PUBLIC Eigen3::Eigen OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json
          formwork_ceres_headers ${FORMWORK_CERES_SHARED_LIBRARY} spdlog::spdlog fmt::fmt
-  PRIVATE formwork_cholmod formwork_flann TBB::tbb ${CMAKE_DL_LIBS})
+  PRIVATE formwork_cholmod formwork_flann TBB::tbb PkgConfig::STB CGAL::CGAL ${CMAKE_DL_LIBS})
 target_compile_definitions(formwork_engine PUBLIC _USE_MATH_DEFINES)
 target_compile_options(formwork_engine PRIVATE -Wall -Wextra)
 set_target_properties(formwork_engine PROPERTIES

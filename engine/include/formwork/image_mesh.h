@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// Triangulating the domain of a photo for image deformation (thesis 3.5): a constrained
+// Delaunay triangulation of the image rectangle whose constraint edges are the image border and
+// every user curve, refined to a maximum edge length and a minimum angle, finer near curves.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "formwork/mesh.h"
+
+namespace formwork {
+
+/// Density of the triangulation, in pixels and degrees.
+struct ImageMeshOptions {
+  /// Upper bound on edge lengths far from curves (> 0).
+  double max_edge_px = 12.0;
+  /// Edge length along and near user curves; 0 means max_edge_px / 2. Sizes grade smoothly
+  /// from this to max_edge_px away from the curves. (0, max_edge_px].
+  double curve_edge_px = 0.0;
+  /// Lower bound on triangle angles that refinement aims for, in (0, 30]. Delaunay refinement
+  /// guarantees termination up to about 20.7 degrees; near sharp angles between input curves
+  /// smaller angles remain.
+  double min_angle_deg = 20.0;
+};
+
+/// A user curve in pixel coordinates (origin at the top-left corner of the image, x right,
+/// y down). Closed curves (polygons) join the last point to the first.
+struct ImageCurve {
+  std::vector<Eigen::Vector2d> points;
+  bool closed = false;
+};
+
+/// The triangulated image. `mesh` has z = 0 and vertices in pixel coordinates; every face
+/// (a, b, c) has positive signed area (b - a) x (c - a) in (x, y), i.e. its normal is +z.
+struct ImageMesh {
+  Mesh mesh;
+  /// Per input curve, in input order: the mesh vertices along it in order, from its first to
+  /// its last point, including the vertices refinement and curve crossings inserted. Closed
+  /// curves do not repeat the first vertex at the end.
+  std::vector<std::vector<int>> curve_vertices;
+  /// Per input curve: for each input point of the curve, its index in curve_vertices.
+  std::vector<std::vector<int>> curve_point_positions;
+  /// Per closed input curve (empty for open ones): the faces inside it.
+  std::vector<std::vector<int>> curve_interior_faces;
+  /// Per input point (pins), in input order: its mesh vertex.
+  std::vector<int> point_vertices;
+  /// Seconds spent triangulating and refining.
+  double seconds = 0.0;
+};
+
+/// Triangulates [0, width] x [0, height] with the curves and points inserted exactly.
+/// Throws formwork::Error with a one-line message naming the element ("curves[2]", "points[0]")
+/// for: a point outside the image or not finite, a curve with fewer than 2 distinct points (3
+/// for closed ones), a zero-length segment, a self-intersecting closed curve, width or height
+/// < 1, or invalid options. Open curves may cross each other and closed ones.
+ImageMesh TriangulateImage(int width, int height, const std::vector<ImageCurve>& curves,
+                           const std::vector<Eigen::Vector2d>& points, const ImageMeshOptions& options);
+
+}  // namespace formwork
