@@ -23,5 +23,6 @@ Runner AddInfoCommand(CLI::App& app);
 Runner AddPluginsCommand(CLI::App& app);
 Runner AddDeformCommand(CLI::App& app);
 Runner AddCurvatureCommand(CLI::App& app);
+Runner AddImageCommand(CLI::App& app);
 
 }  // namespace formwork::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add(AddPluginsCommand(app));
   add(AddDeformCommand(app));
   add(AddCurvatureCommand(app));
+  add(AddImageCommand(app));
 
   try {
     app.parse(argc, argv);

@@ -15,6 +15,7 @@
 
 #include "formwork/error.h"
 #include "formwork/geometry.h"
+#include "planar_deformation.h"
 
 namespace formwork {
 
@@ -262,6 +263,7 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
     for (int v = 0; v < num_vertices; ++v) {
       if (hard[v]) builder.SetConstant(v);
     }
+    if (setup.planar) ConstrainToPlane(reference, x.data(), builder.problem());
     result.summary = Solve(builder.problem(), setup.solver, builder.Groups());
     result.total_iterations += result.summary.iterations;
     if (!x.allFinite()) {

@@ -88,7 +88,9 @@ void ParseWeights(const Entry& entry, const Mesh& mesh, DeformationWeights& weig
   }
 }
 
-void ParseSolver(const Entry& entry, DeformationSetup& setup) {
+}  // namespace
+
+void json_entry::ParseSolverEntry(const Entry& entry, DeformationSetup& setup) {
   entry.RequireObject({"minimizer", "max_iterations", "gradient_tolerance", "step_tolerance",
                        "function_tolerance", "threads", "reinitializations"});
   SolverOptions& options = setup.solver;
@@ -119,6 +121,8 @@ void ParseSolver(const Entry& entry, DeformationSetup& setup) {
     if (setup.reinitializations < 0) entry.Child("reinitializations").Fail("must not be negative");
   }
 }
+
+namespace {
 
 DeformationConstraint ParseConstraint(const Entry& entry, const Mesh& mesh, size_t index) {
   if (!entry.value().is_object()) entry.Fail("expected an object");
@@ -196,7 +200,7 @@ DeformationSetup ParseDeformationSetup(const Json& document, const Mesh& mesh, c
       setup.constraints.push_back(ParseConstraint(list.Element(k), mesh, k));
     }
   }
-  if (root.Has("solver")) ParseSolver(root.Child("solver"), setup);
+  if (root.Has("solver")) json_entry::ParseSolverEntry(root.Child("solver"), setup);
   return setup;
 }
 

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "formwork/deformation_setup.h"
 #include "formwork/error.h"
 #include "formwork/mesh.h"
 #include "formwork/selection.h"
@@ -179,6 +180,11 @@ inline std::vector<int> ParseVertexSelector(const Entry& entry, const Mesh& mesh
   }
   return e.Select([&] { return SelectVertices(mesh, e.Integers()); });
 }
+
+/// Reads the `solver` object of a constraints file (docs/constraints.md) into setup.solver and
+/// setup.reinitializations. Shared by constraints files and image constraints files. Defined in
+/// deformation_setup.cc.
+void ParseSolverEntry(const Entry& entry, DeformationSetup& setup);
 
 }  // namespace json_entry
 }  // namespace formwork

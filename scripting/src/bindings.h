@@ -9,8 +9,10 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "formwork/image.h"
 #include "formwork/mesh.h"
 #include "formwork/solver.h"
 
@@ -28,6 +30,8 @@ void BindPlugins(py::module_& m);
 void BindDeformation(py::module_& m);
 void BindCurvature(py::module_& m);
 void BindCurvatureProcessing(py::module_& m);
+void BindImage(py::module_& m);
+void BindImageDeformation(py::module_& m);
 
 // pybind11's Eigen caster rejects a wrongly shaped array with a generic TypeError listing the
 // overloads; these converters instead throw formwork::Error naming the argument and the shape
@@ -41,6 +45,11 @@ FaceIndices FaceIndicesFromArray(const py::handle& object, const std::string& wh
 /// A one-dimensional array-like of numbers with `expected_size` entries, converted to float64.
 Eigen::VectorXd VectorFromArray(const py::handle& object, const std::string& what,
                                 Eigen::Index expected_size);
+
+/// An image from a numpy-like array (height, width[, channels 1-4]) of values in [0, 255].
+Image ImageFromArray(const py::handle& object, const std::string& what);
+/// A uint8 array (height, width) for one channel, else (height, width, channels); a copy.
+py::array_t<std::uint8_t> ImageToArray(const Image& image);
 
 /// A Python str from engine text, which is UTF-8 except possibly for file names taken from the
 /// file system: undecodable bytes are replaced rather than turning an error into another one.

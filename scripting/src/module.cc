@@ -21,4 +21,6 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindDeformation(m);
   fp::BindCurvature(m);
   fp::BindCurvatureProcessing(m);
+  fp::BindImage(m);
+  fp::BindImageDeformation(m);
 }

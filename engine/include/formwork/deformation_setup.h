@@ -77,6 +77,12 @@ struct DeformationSetup {
   /// Iterative re-initialization (3.4): after a solve, the result becomes the reference of the
   /// preservation energies and the solve is repeated, this many extra times.
   int reinitializations = 0;
+  /// Planar deformation (image deformation, 3.5): vertices move only in x and y, two unknowns
+  /// each (z is held by a Ceres SubsetManifold), and a trial point that flips the orientation
+  /// of a face in the xy-plane is rejected by the line search (the metric energies alone cannot
+  /// see a mirrored triangle). The reference mesh must lie in a plane z = const with every face
+  /// of non-zero signed area.
+  bool planar = false;
 };
 
 /// Builds a setup from the JSON document of a constraints file (see docs/constraints.md),

@@ -75,6 +75,12 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     curvature,
     # curvature-domain processing
     process_curvature,
+    # images and image deformation
+    ImageDeformation,
+    deform_image,
+    read_image,
+    warp_image,
+    write_image,
 )
 
 __all__ = [
@@ -88,6 +94,7 @@ __all__ = [
     "deform",
     "curvature",
     "process_curvature",
+    "ImageDeformation", "deform_image", "read_image", "warp_image", "write_image",
 ]
 
 # Show the public names in reprs, help() and tracebacks (formwork.Mesh, not

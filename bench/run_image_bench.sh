@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# The image deformation benchmark of issue 5: fisheye correction of a 1000-pixel photo with
+# about 10k mesh vertices and 20 straightened curves; total time split into triangulation,
+# solve and rendering (from the report), and the whole process under /usr/bin/time.
+# Target on 2 cores: <= 0.5 s total.
+#
+# usage: bench/run_image_bench.sh [BUILD_DIR] [RUNS]   (default: build next to this dir, 5 runs)
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+BUILD=${1:-$ROOT/build}
+RUNS=${2:-5}
+PYTHON=${PYTHON:-/usr/bin/python3.11}
+OUT=${OUT:-/tmp/formwork-image-bench}
+FORMWORK=$BUILD/bin/formwork
+mkdir -p "$OUT"
+
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+echo "load average before the runs: $(cut -d' ' -f1-3 /proc/loadavg)"
+PYTHONPATH=$BUILD/python "$PYTHON" "$ROOT/bench/image_fisheye_setup.py" "$OUT" "${MAX_EDGE_PX:-12}"
+for run in $(seq 1 "$RUNS"); do
+  /usr/bin/time -f "run $run whole process: %e s wall, %U s user, %M KB max RSS" \
+    "$FORMWORK" image "$OUT/fisheye.png" -c "$OUT/fisheye.json" -o "$OUT/corrected.png" \
+    --report "$OUT/report.json" --overwrite -q > /dev/null
+  "$PYTHON" - "$OUT/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+t = r["timings"]
+straight = [c for c in r["constraints"] if c["type"] == "straight"]
+print(f"  vertices {r['mesh']['vertices']}, iterations {r['iterations']} ({r['termination']}); "
+      f"triangulate {t['triangulate_seconds']:.3f} s, solve {t['solve_seconds']:.3f} s, "
+      f"render {t['render_seconds']:.3f} s, total {t['total_seconds']:.3f} s; "
+      f"worst line rms {max(c['rms_deviation_px'] for c in straight):.3f} px, "
+      f"max {max(c['max_deviation_px'] for c in straight):.3f} px")
+PY
+done

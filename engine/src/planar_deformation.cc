@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: MIT
+#include "planar_deformation.h"
+
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+#include <ceres/sized_cost_function.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "formwork/error.h"
+
+namespace formwork {
+namespace {
+
+// Twice the signed area of the triangle (a, b, c) in the xy-plane.
+double SignedDoubleArea(const double* a, const double* b, const double* c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+}
+
+// A residual that is always 0 with a zero Jacobian; it only vetoes configurations. Its
+// Jacobian entries coincide with those of the metric energies on the same face, so it adds no
+// fill to J^T J.
+class OrientationGuard final : public ceres::SizedCostFunction<1, 3, 3, 3> {
+ public:
+  explicit OrientationGuard(double sign) : sign_(sign) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double area = sign_ * SignedDoubleArea(parameters[0], parameters[1], parameters[2]);
+    // The negated comparison also rejects NaN.
+    if (!(area > 0)) return false;
+    residuals[0] = 0;
+    if (jacobians) {
+      for (int i = 0; i < 3; ++i) {
+        if (jacobians[i]) std::fill(jacobians[i], jacobians[i] + 3, 0.0);
+      }
+    }
+    return true;
+  }
+
+ private:
+  double sign_;
+};
+
+}  // namespace
+
+void ConstrainToPlane(const Mesh& reference, double* positions, ceres::Problem& problem) {
+  const Positions& p = reference.positions();
+  const FaceIndices& faces = reference.faces();
+  const int num_vertices = reference.num_vertices();
+  if (num_vertices == 0) return;
+  const double z = p(0, 2);
+  const double extent = (p.colwise().maxCoeff() - p.colwise().minCoeff()).norm();
+  for (int v = 0; v < num_vertices; ++v) {
+    if (std::abs(p(v, 2) - z) > 1e-12 * std::max(1.0, extent)) {
+      throw Error("deform", fmt::format("planar deformation needs a mesh in a plane z = const, but vertex {} "
+                                        "has z = {} and vertex 0 z = {}", v, p(v, 2), z));
+    }
+  }
+  for (int v = 0; v < num_vertices; ++v) {
+    double* block = positions + 3 * v;
+    if (problem.HasParameterBlock(block) && !problem.IsParameterBlockConstant(block)) {
+      problem.SetManifold(block, new ceres::SubsetManifold(3, {2}));
+    }
+  }
+  for (int f = 0; f < faces.rows(); ++f) {
+    const int a = faces(f, 0), b = faces(f, 1), c = faces(f, 2);
+    const double area = SignedDoubleArea(&p(a, 0), &p(b, 0), &p(c, 0));
+    if (area == 0) {
+      throw Error("deform", fmt::format("planar deformation: face {} ({} {} {}) has zero area", f, a, b, c));
+    }
+    double* blocks[3] = {positions + 3 * a, positions + 3 * b, positions + 3 * c};
+    // A vertex no energy uses is not in the problem and never moves; adding it here would give
+    // it a zero column in J. Faces with all three vertices constant cannot flip.
+    bool present = true, free = false;
+    for (double* block : blocks) {
+      present = present && problem.HasParameterBlock(block);
+      free = free || (problem.HasParameterBlock(block) && !problem.IsParameterBlockConstant(block));
+    }
+    if (!present || !free) continue;
+    problem.AddResidualBlock(new OrientationGuard(area > 0 ? 1.0 : -1.0), nullptr, blocks[0], blocks[1], blocks[2]);
+  }
+}
+
+}  // namespace formwork
