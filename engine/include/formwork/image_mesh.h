@@ -17,11 +17,15 @@ struct ImageMeshOptions {
   /// Upper bound on edge lengths far from curves (> 0).
   double max_edge_px = 12.0;
   /// Edge length along and near user curves; 0 means max_edge_px / 2. Sizes grade smoothly
-  /// from this to max_edge_px away from the curves. (0, max_edge_px].
+  /// from this to max_edge_px away from the curves: a triangle whose vertices are at least d
+  /// pixels from every curve has edges of at most min(max_edge_px, curve_edge_px + d / 2).
+  /// (0, max_edge_px]. Both are upper bounds: Delaunay refinement leaves edges of about 0.6 to
+  /// 0.7 times the bound on average (about 2.5 vertices per max_edge_px^2 of image area).
   double curve_edge_px = 0.0;
   /// Lower bound on triangle angles that refinement aims for, in (0, 30]. Delaunay refinement
-  /// guarantees termination up to about 20.7 degrees; near sharp angles between input curves
-  /// smaller angles remain.
+  /// guarantees termination up to about 20.7 degrees (above it, refinement is stopped at ten
+  /// times the expected vertex count should it not terminate); near sharp angles between input
+  /// curves (and between curves and the border) smaller angles remain.
   double min_angle_deg = 20.0;
 };
 
@@ -37,24 +41,31 @@ struct ImageCurve {
 struct ImageMesh {
   Mesh mesh;
   /// Per input curve, in input order: the mesh vertices along it in order, from its first to
-  /// its last point, including the vertices refinement and curve crossings inserted. Closed
-  /// curves do not repeat the first vertex at the end.
+  /// its last point, including the vertices refinement and curve crossings inserted, and pins
+  /// lying on the curve. Consecutive vertices share a mesh edge. Closed curves do not repeat the
+  /// first vertex at the end. Input points are vertices at exactly their coordinates; crossing
+  /// and refinement vertices lie on the polyline up to rounding (about 1e-13 px).
   std::vector<std::vector<int>> curve_vertices;
   /// Per input curve: for each input point of the curve, its index in curve_vertices.
   std::vector<std::vector<int>> curve_point_positions;
-  /// Per closed input curve (empty for open ones): the faces inside it.
+  /// Per closed input curve (empty for open ones): the faces inside it (those whose centroid is
+  /// inside the polygon), in increasing order. Their area is the polygon's area.
   std::vector<std::vector<int>> curve_interior_faces;
-  /// Per input point (pins), in input order: its mesh vertex.
+  /// Per input point (pins), in input order: its mesh vertex, at exactly the pin's coordinates
+  /// (pins at the same place share one vertex; a pin on a curve is also in its chain).
   std::vector<int> point_vertices;
-  /// Seconds spent triangulating and refining.
+  /// Seconds spent triangulating and refining (after validation, before building `mesh`).
   double seconds = 0.0;
 };
 
 /// Triangulates [0, width] x [0, height] with the curves and points inserted exactly.
 /// Throws formwork::Error with a one-line message naming the element ("curves[2]", "points[0]")
 /// for: a point outside the image or not finite, a curve with fewer than 2 distinct points (3
-/// for closed ones), a zero-length segment, a self-intersecting closed curve, width or height
-/// < 1, or invalid options. Open curves may cross each other and closed ones.
+/// for closed ones), a zero-length segment (a closed curve must not repeat its first point at
+/// the end), a self-intersecting (or self-touching) closed curve, width or height < 1, invalid
+/// options, or sizes that would make more than about 2e7 vertices. Everything is checked before
+/// anything is built. Open curves may cross themselves, each other and closed ones; curves may
+/// overlap each other or the border collinearly, and pins may lie on curves.
 ImageMesh TriangulateImage(int width, int height, const std::vector<ImageCurve>& curves,
                            const std::vector<Eigen::Vector2d>& points, const ImageMeshOptions& options);
 
