@@ -23,9 +23,12 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Straightness dominates the preservation energies (Fig. 3.14): the lines must come out
-// straight to a fraction of a pixel, the rest of the image follows as rigidly as it can.
-constexpr double kStraightDefaultWeight = 100.0;
+// Straightness must dominate the preservation energies (Fig. 3.14) so that lines come out
+// straight to a fraction of a pixel; the deviation falls about as 1 / weight (fisheye case of
+// tests/python/test_image.py: 0.10 px RMS at weight 1, 0.034 at 3, 0.01 at 10), while higher
+// weights cost Gauss-Newton iterations (the line search shortens the first steps: 9 iterations
+// at weight 1 or 3, 15 at 10, 28 at 1000).
+constexpr double kStraightDefaultWeight = 5.0;
 // Pins are hard unless `soft`; a soft pin's default weight.
 constexpr double kSoftPinDefaultWeight = 1.0;
 
