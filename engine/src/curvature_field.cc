@@ -5,18 +5,17 @@
 #include "formwork/curvature_field.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <deque>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include <flann/flann.hpp>
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "formwork/atomic_file.h"
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
 
@@ -427,15 +426,7 @@ void ExportCurvatureField(const Mesh& mesh, const CurvatureField& field, const s
   if (fs::exists(path, error) && !overwrite) {
     throw Error(path, "the file exists; refusing to overwrite it (pass --overwrite)");
   }
-  const fs::path target(path);
-  const fs::path directory = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(directory, error)) {
-    throw Error(path, fmt::format("the folder '{}' does not exist", directory.string()));
-  }
-  static std::atomic<int> counter{0};
-  const fs::path temporary = directory / fmt::format(".{}.tmp-{}-{}", target.filename().string(),
-                                                     ::getpid(), counter++);
-  {
+  WriteFileAtomically(path, [&](const std::string& temporary) {
     std::ofstream stream(temporary);
     if (!stream) throw Error(path, "cannot write the file");
     stream << "vertex,x,y,z,kappa1,kappa2,mean,gaussian,flags\n";
@@ -447,18 +438,9 @@ void ExportCurvatureField(const Mesh& mesh, const CurvatureField& field, const s
                          field.mean[v], field.gaussian[v], field.flags[v]);
       stream << line;
     }
-    stream.flush();
-    if (!stream) {
-      stream.close();
-      fs::remove(temporary, error);
-      throw Error(path, "writing failed");
-    }
-  }
-  fs::rename(temporary, target, error);
-  if (error) {
-    fs::remove(temporary, error);
-    throw Error(path, "cannot move the written file into place: " + error.message());
-  }
+    stream.close();
+    if (!stream) throw Error(path, "writing failed");
+  });
 }
 
 }  // namespace formwork

@@ -2,10 +2,7 @@
 // Mesh reading (OpenMesh parses; Formwork checks and locates) and atomic mesh writing.
 #include "formwork/mesh_io.h"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +13,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <fmt/format.h>
 
+#include "formwork/atomic_file.h"
 #include "formwork/error.h"
 #include "mesh_file_scanner.h"
 
@@ -236,17 +234,6 @@ void WriteMesh(const Mesh& mesh, const std::string& path, const MeshWriteOptions
   if (fs::exists(path, error) && !options.allow_overwrite) {
     throw Error(path, "the file exists; refusing to overwrite it (allow overwriting to replace it)");
   }
-  const fs::path target(path);
-  const fs::path directory = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(directory, error)) {
-    throw Error(path, fmt::format("the folder '{}' does not exist", directory.string()));
-  }
-  // The temporary keeps the extension: OpenMesh picks the writer by it.
-  static std::atomic<int> counter{0};
-  const fs::path temporary =
-      directory / fmt::format(".{}.tmp-{}-{}{}", target.stem().string(), ::getpid(), counter++,
-                              target.extension().string());
-
   TriMesh copy = mesh.om();
   OpenMesh::IO::Options write_options;
   if (options.binary && (format == MeshFormat::kPly || format == MeshFormat::kStl)) {
@@ -275,17 +262,13 @@ void WriteMesh(const Mesh& mesh, const std::string& path, const MeshWriteOptions
       write_options += OpenMesh::IO::Options::Custom;
     }
   }
-  // 17 digits print the float32 OpenMesh writes without adding further rounding.
-  const bool written = OpenMesh::IO::write_mesh(copy, temporary.string(), write_options, 17);
-  if (!written) {
-    fs::remove(temporary, error);
-    throw Error(path, "writing the mesh failed");
-  }
-  fs::rename(temporary, target, error);
-  if (error) {
-    fs::remove(temporary, error);
-    throw Error(path, fmt::format("cannot move the written file into place: {}", error.message()));
-  }
+  // The temporary keeps the extension (WriteFileAtomically's naming): OpenMesh picks the
+  // writer by it. 17 digits print the float32 OpenMesh writes without adding further rounding.
+  WriteFileAtomically(path, [&](const std::string& temporary) {
+    if (!OpenMesh::IO::write_mesh(copy, temporary, write_options, 17)) {
+      throw Error(path, "writing the mesh failed");
+    }
+  });
 }
 
 }  // namespace formwork
