@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
-// TriangulateImage: the image rectangle and the user curves as a CGAL constrained Delaunay
-// triangulation (with a constraint hierarchy, so every curve keeps its chain of vertices through
-// crossings and refinement), refined by Delaunay refinement whose size bound grows with the
-// distance from the curves. All of CGAL stays in this translation unit.
+// TriangulateImage: the image rectangle and the user curves resolved into a planar arrangement
+// at a small tolerance (class Arrangement: snapped points, pieces meeting only at endpoints),
+// then a CGAL constrained Delaunay triangulation of its pieces (with a constraint hierarchy, so
+// each piece keeps its chain of vertices through refinement), refined by Delaunay refinement
+// whose size bound grows with the distance from the curves, with a vertex cap. All of CGAL
+// stays in this translation unit.
 #include "formwork/image_mesh.h"
 
 #include <algorithm>
@@ -11,8 +13,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <queue>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 #include <utility>
 
@@ -39,6 +43,8 @@ constexpr double kGrading = 0.5;
 // Refusing inputs that would take minutes and gigabytes: beyond this many (estimated) vertices
 // the caller almost surely mistyped a size.
 constexpr double kMaxEstimatedVertices = 2.0e7;
+// The angle bound up to which Delaunay refinement provably terminates (Shewchuk; CGAL's Mesh_2).
+constexpr double kGuaranteedAngleDeg = 20.7;
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_2;
@@ -56,8 +62,8 @@ using Fb0 = CGAL::Triangulation_face_base_with_info_2<int, K>;
 using Fb1 = CGAL::Constrained_triangulation_face_base_2<K, Fb0>;
 using Fb = CGAL::Delaunay_mesh_face_base_2<K, Fb1>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-// Exact predicates with approximate intersection points: the right tag for Epick; crossing
-// curves get a new vertex at the (rounded) crossing point.
+// Exact predicates with approximate intersection points: the right tag for Epick. The
+// constraints come from Arrangement and never cross, so no intersection point is constructed.
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
 using Cdtp = CGAL::Constrained_triangulation_plus_2<Cdt>;
 using VertexHandle = Cdtp::Vertex_handle;
@@ -360,11 +366,17 @@ uint64_t EdgeKey(int a, int b) {
 // that never crosses a chain edge. The chain edges are mesh edges, so this is exactly the set of
 // faces whose centroid lies inside the polygon.
 std::vector<int> InteriorFaces(const Cdtp& cdt, const std::vector<VertexHandle>& chain,
-                               bool counter_clockwise, int num_faces, const std::string& where) {
+                               bool counter_clockwise, int num_faces, double tolerance,
+                               const std::string& where) {
   std::unordered_set<uint64_t> boundary;
   const size_t n = chain.size();
   for (size_t i = 0; i < n; ++i) {
-    boundary.insert(EdgeKey(chain[i]->info().index, chain[(i + 1) % n]->info().index));
+    // Sides closer than the tolerance were merged: the polygon then has no interior there.
+    if (!boundary.insert(EdgeKey(chain[i]->info().index, chain[(i + 1) % n]->info().index)).second ||
+        n < 3) {
+      throw Error(where, fmt::format("the polygon is narrower than {:.3g} px somewhere (its sides "
+                                     "merge there); widen it or remove it", tolerance));
+    }
   }
   std::vector<char> seen(static_cast<size_t>(num_faces), 0);
   std::vector<FaceHandle> queue;
@@ -411,7 +423,447 @@ std::vector<int> InteriorFaces(const Cdtp& cdt, const std::vector<VertexHandle>&
   return faces;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The planar arrangement of the input, built before CGAL sees anything.
+//
+// Why: CGAL's constrained triangulation with Epick and Exact_predicates_tag decides everything
+// exactly but rounds the points it constructs (crossings of constraints, refinement midpoints).
+// A vertex that lies within rounding error of a constrained edge without being exactly on it is
+// then a "near T-junction": the triangle between them is flat to 1e-14 px, the mesher keeps
+// splitting the constraint towards the vertex (each split point rounded again) and never
+// resolves it, or point location walks in a cycle; with more such places it crashed in edge
+// refinement. This is what made RandomCurvesStress hang: its last pin is the midpoint of
+// curves[5] computed in floating point, 1e-14 px off the segment (seeds 3 and 4 hang with that
+// segment and pin alone), and even a pin exactly on a segment becomes such a vertex once another
+// curve crosses the segment, because the constraint is then split at the rounded crossing point
+// and the pin is no longer exactly on either piece (seed 2: curves[5], curves[9] and the pin).
+//
+// So the arrangement is computed here, once, with a tolerance tol far above rounding error
+// (1e-6 of the image diagonal): points within tol of each other become one point, a point within
+// tol of a piece splits the piece there, and pieces that cross are split at their crossing
+// (decided with exact orientation predicates, the point computed once). Repeated until nothing
+// changes, this leaves points at least tol apart, no point within tol of a piece it does not end
+// at, and pieces that meet only at shared endpoints: CGAL never constructs an intersection, and
+// the smallest input feature is tol, far above rounding. Overlapping pieces become one piece.
+class Arrangement {
+ public:
+  Arrangement(double width, double height, double tol) : width_(width), height_(height), tol_(tol) {}
+
+  // A point of the arrangement for p (moved onto the image border if within tol of it), the
+  // existing one if a point within tol exists. Earlier points win, so input points are added
+  // before computed ones.
+  int AddPoint(Eigen::Vector2d p) {
+    p.x() = std::clamp(p.x(), 0.0, width_);
+    p.y() = std::clamp(p.y(), 0.0, height_);
+    if (p.x() <= tol_) p.x() = 0.0;
+    if (p.y() <= tol_) p.y() = 0.0;
+    if (p.x() >= width_ - tol_) p.x() = width_;
+    if (p.y() >= height_ - tol_) p.y() = height_;
+    const int64_t cx = static_cast<int64_t>(std::floor(p.x() / tol_));
+    const int64_t cy = static_cast<int64_t>(std::floor(p.y() / tol_));
+    for (int64_t dy = -1; dy <= 1; ++dy) {
+      for (int64_t dx = -1; dx <= 1; ++dx) {
+        auto it = buckets_.find(CellKey(cx + dx, cy + dy));
+        if (it == buckets_.end()) continue;
+        for (int id : it->second) {
+          if ((points_[static_cast<size_t>(id)] - p).norm() <= tol_) return id;
+        }
+      }
+    }
+    points_.push_back(p);
+    const int id = static_cast<int>(points_.size()) - 1;
+    buckets_[CellKey(cx, cy)].push_back(id);
+    return id;
+  }
+
+  // An input segment from point a to point b (ids); returns its index. owner is the curve (-1
+  // for the border).
+  int AddSegment(int a, int b, int owner) {
+    // A segment shorter than tol is a single point.
+    chains_.push_back(a == b ? std::vector<int>{a} : std::vector<int>{a, b});
+    owners_.push_back(owner);
+    return static_cast<int>(chains_.size()) - 1;
+  }
+
+  // Splits until the invariants above hold. Throws if that does not settle (it settles in two or
+  // three rounds on every input seen; the bound only rules out a hang).
+  void Resolve() {
+    for (int round = 0; round < 64; ++round) {
+      BuildPieces();
+      if (SnapPointsOntoPieces()) continue;
+      BuildPieces();
+      if (!SplitCrossings()) {
+        BuildPieces();
+        return;
+      }
+    }
+    throw Error("curves", "internal error: the arrangement of the curves did not settle");
+  }
+
+  const std::vector<Eigen::Vector2d>& points() const { return points_; }
+  // Per input segment: its points in order along it, without repeats.
+  const std::vector<std::vector<int>>& chains() const { return chains_; }
+  int owner(int segment) const { return owners_[static_cast<size_t>(segment)]; }
+  // Distinct pieces (u, v), u < v, each the whole of one or more links of chains.
+  const std::vector<std::array<int, 2>>& pieces() const { return pieces_; }
+  // The piece of link i (chain[i], chain[i + 1]) of segment s.
+  int piece_of(int s, int i) const { return piece_of_[static_cast<size_t>(s)][static_cast<size_t>(i)]; }
+  // Curves (owners >= 0) using each piece.
+  const std::vector<std::vector<int>>& piece_owners() const { return piece_owners_; }
+
+ private:
+  static uint64_t CellKey(int64_t x, int64_t y) {
+    return (static_cast<uint64_t>(x) << 32) ^ static_cast<uint64_t>(y & 0xffffffff);
+  }
+  const Eigen::Vector2d& P(int id) const { return points_[static_cast<size_t>(id)]; }
+  static double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  }
+  static CGAL::Orientation Orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                  const Eigen::Vector2d& c) {
+    return CGAL::orientation(Point(a.x(), a.y()), Point(b.x(), b.y()), Point(c.x(), c.y()));
+  }
+  // Parameter of the projection of p on the piece, in [0, 1], and the distance to it.
+  std::pair<double, double> Project(int piece, const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d& a = P(pieces_[static_cast<size_t>(piece)][0]);
+    const Eigen::Vector2d d = P(pieces_[static_cast<size_t>(piece)][1]) - a;
+    const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return {t, (a + t * d - p).norm()};
+  }
+
+  void BuildPieces() {
+    pieces_.clear();
+    piece_owners_.clear();
+    piece_of_.assign(chains_.size(), {});
+    std::unordered_map<uint64_t, int> index;
+    for (size_t s = 0; s < chains_.size(); ++s) {
+      const std::vector<int>& chain = chains_[s];
+      for (size_t i = 0; i + 1 < chain.size(); ++i) {
+        const int u = std::min(chain[i], chain[i + 1]), v = std::max(chain[i], chain[i + 1]);
+        const uint64_t key = (static_cast<uint64_t>(u) << 32) | static_cast<uint32_t>(v);
+        auto [it, added] = index.emplace(key, static_cast<int>(pieces_.size()));
+        if (added) {
+          pieces_.push_back({u, v});
+          piece_owners_.emplace_back();
+        }
+        piece_of_[s].push_back(it->second);
+        std::vector<int>& owners = piece_owners_[static_cast<size_t>(it->second)];
+        if (owners_[s] >= 0 && std::find(owners.begin(), owners.end(), owners_[s]) == owners.end()) {
+          owners.push_back(owners_[s]);
+        }
+      }
+    }
+    BuildGrid();
+  }
+
+  // Buckets of pieces: each piece is listed in every cell within tol of it (walking long pieces
+  // in steps of a cell), so a point reads one cell and crossing pieces share a cell.
+  void BuildGrid() {
+    cell_ = std::max({64.0 * tol_, std::sqrt(width_ * height_ / std::max<size_t>(1, pieces_.size())),
+                      std::max(width_, height_) / 2048.0});
+    nx_ = static_cast<int>(std::ceil(width_ / cell_)) + 1;
+    ny_ = static_cast<int>(std::ceil(height_ / cell_)) + 1;
+    grid_.assign(static_cast<size_t>(nx_) * ny_, {});
+    for (size_t k = 0; k < pieces_.size(); ++k) {
+      const Eigen::Vector2d& a = P(pieces_[k][0]);
+      const Eigen::Vector2d& b = P(pieces_[k][1]);
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / cell_)));
+      for (int i = 0; i < steps; ++i) {
+        const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / steps);
+        const Eigen::Vector2d q = i + 1 == steps ? b : a + (b - a) * (static_cast<double>(i + 1) / steps);
+        const int x0 = Cell(std::min(p.x(), q.x()) - tol_, nx_), x1 = Cell(std::max(p.x(), q.x()) + tol_, nx_);
+        const int y0 = Cell(std::min(p.y(), q.y()) - tol_, ny_), y1 = Cell(std::max(p.y(), q.y()) + tol_, ny_);
+        for (int y = y0; y <= y1; ++y) {
+          for (int x = x0; x <= x1; ++x) {
+            std::vector<int>& cell = grid_[static_cast<size_t>(y) * nx_ + x];
+            if (!cell.empty() && cell.back() == static_cast<int>(k)) continue;
+            cell.push_back(static_cast<int>(k));
+          }
+        }
+      }
+    }
+  }
+  int Cell(double v, int n) const { return std::clamp(static_cast<int>(std::floor(v / cell_)), 0, n - 1); }
+
+  // Applies splits (piece, point) to every chain using the piece, in order along it.
+  void ApplySplits(std::vector<std::vector<int>>& splits) {
+    for (size_t k = 0; k < splits.size(); ++k) {
+      std::vector<int>& at = splits[k];
+      if (at.empty()) continue;
+      const Eigen::Vector2d& a = P(pieces_[k][0]);
+      const Eigen::Vector2d d = P(pieces_[k][1]) - a;
+      std::sort(at.begin(), at.end());
+      at.erase(std::unique(at.begin(), at.end()), at.end());
+      std::sort(at.begin(), at.end(), [&](int i, int j) { return (P(i) - a).dot(d) < (P(j) - a).dot(d); });
+    }
+    for (size_t s = 0; s < chains_.size(); ++s) {
+      const std::vector<int>& chain = chains_[s];
+      std::vector<int> out;
+      out.reserve(chain.size());
+      for (size_t i = 0; i < chain.size(); ++i) {
+        out.push_back(chain[i]);
+        if (i + 1 == chain.size()) break;
+        const std::vector<int>& at = splits[static_cast<size_t>(piece_of_[s][i])];
+        if (at.empty()) continue;
+        const bool forward = chain[i] < chain[i + 1];
+        for (size_t j = 0; j < at.size(); ++j) {
+          const int id = forward ? at[j] : at[at.size() - 1 - j];
+          // A chain never visits a point twice (a nearly straight segment is near a point at
+          // one place only); the guard keeps the loop finite whatever happens.
+          if (std::find(chain.begin(), chain.end(), id) != chain.end()) continue;
+          if (std::find(out.begin(), out.end(), id) != out.end()) continue;
+          out.push_back(id);
+        }
+      }
+      chains_[s] = std::move(out);
+    }
+  }
+
+  // Every point within tol of a piece it does not end at splits the piece there.
+  bool SnapPointsOntoPieces() {
+    std::vector<std::vector<int>> splits(pieces_.size());
+    bool any = false;
+    for (size_t id = 0; id < points_.size(); ++id) {
+      const Eigen::Vector2d& p = points_[id];
+      const std::vector<int>& cell = grid_[static_cast<size_t>(Cell(p.y(), ny_)) * nx_ + Cell(p.x(), nx_)];
+      for (int k : cell) {
+        const auto& piece = pieces_[static_cast<size_t>(k)];
+        if (piece[0] == static_cast<int>(id) || piece[1] == static_cast<int>(id)) continue;
+        if (Project(k, p).second > tol_) continue;
+        splits[static_cast<size_t>(k)].push_back(static_cast<int>(id));
+        any = true;
+      }
+    }
+    if (any) ApplySplits(splits);
+    return any;
+  }
+
+  // Pieces that cross (each strictly separates the other's endpoints) split at the crossing.
+  bool SplitCrossings() {
+    std::vector<std::vector<int>> splits(pieces_.size());
+    std::unordered_set<uint64_t> tested;
+    bool any = false;
+    for (const std::vector<int>& cell : grid_) {
+      for (size_t i = 0; i < cell.size(); ++i) {
+        for (size_t j = i + 1; j < cell.size(); ++j) {
+          const int k = std::min(cell[i], cell[j]), l = std::max(cell[i], cell[j]);
+          const auto& s = pieces_[static_cast<size_t>(k)];
+          const auto& t = pieces_[static_cast<size_t>(l)];
+          if (s[0] == t[0] || s[0] == t[1] || s[1] == t[0] || s[1] == t[1]) continue;
+          if (!tested.insert((static_cast<uint64_t>(k) << 32) | static_cast<uint32_t>(l)).second) continue;
+          const Eigen::Vector2d &a = P(s[0]), &b = P(s[1]), &c = P(t[0]), &d = P(t[1]);
+          const CGAL::Orientation oc = Orient(a, b, c), od = Orient(a, b, d);
+          if (oc == CGAL::COLLINEAR || od == CGAL::COLLINEAR || oc == od) continue;
+          const CGAL::Orientation oa = Orient(c, d, a), ob = Orient(c, d, b);
+          if (oa == CGAL::COLLINEAR || ob == CGAL::COLLINEAR || oa == ob) continue;
+          // Computed along the longer piece, clamped to it: a point on it up to rounding.
+          const bool s_longer = (b - a).squaredNorm() >= (d - c).squaredNorm();
+          const Eigen::Vector2d &p0 = s_longer ? a : c, &p1 = s_longer ? b : d;
+          const Eigen::Vector2d &q0 = s_longer ? c : a, &q1 = s_longer ? d : b;
+          const double den = Cross(p1 - p0, q1 - q0);
+          const double u = den == 0.0 ? 0.5 : std::clamp(Cross(q0 - p0, q1 - q0) / den, 0.0, 1.0);
+          const int id = AddPoint(p0 + u * (p1 - p0));
+          if (id != s[0] && id != s[1]) splits[static_cast<size_t>(k)].push_back(id);
+          if (id != t[0] && id != t[1]) splits[static_cast<size_t>(l)].push_back(id);
+          any = true;
+        }
+      }
+    }
+    if (any) ApplySplits(splits);
+    return any;
+  }
+
+  double width_, height_, tol_;
+  std::vector<Eigen::Vector2d> points_;
+  std::unordered_map<uint64_t, std::vector<int>> buckets_;
+  std::vector<std::vector<int>> chains_;
+  std::vector<int> owners_;
+  std::vector<std::array<int, 2>> pieces_;
+  std::vector<std::vector<int>> piece_owners_;
+  std::vector<std::vector<int>> piece_of_;
+  double cell_ = 1.0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> grid_;
+};
+
+// Refuses, before refinement, pieces so close over such a length that the mesh between them
+// would exceed the vertex cap: refinement puts about 4 vertices per unit of length over gap
+// width (measured: two segments 0.005 px apart along 600 px reached a cap of 244k), so the cost
+// of a pair is about 4 times the integral of dl / gap along them, where the gap is below the
+// curve edge. Sampled, it is an estimate; the cap in refinement stays the hard bound. Pairs at
+// more than about 11 degrees cost little whatever their distance and are skipped.
+void CheckNearOverlaps(const Arrangement& arrangement, double width, double height,
+                       double curve_edge, double tol, double vertex_budget) {
+  const std::vector<Eigen::Vector2d>& p = arrangement.points();
+  const auto& pieces = arrangement.pieces();
+  if (pieces.size() < 2) return;
+  const double cell = std::max({curve_edge, std::sqrt(width * height / static_cast<double>(pieces.size())),
+                                std::max(width, height) / 1024.0});
+  const int nx = static_cast<int>(std::ceil(width / cell)) + 1;
+  const int ny = static_cast<int>(std::ceil(height / cell)) + 1;
+  auto clamp_cell = [&](double v, int n) { return std::clamp(static_cast<int>(std::floor(v / cell)), 0, n - 1); };
+  std::vector<std::vector<int>> grid(static_cast<size_t>(nx) * ny);
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    const Eigen::Vector2d& a = p[static_cast<size_t>(pieces[k][0])];
+    const Eigen::Vector2d& b = p[static_cast<size_t>(pieces[k][1])];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / cell)));
+    for (int i = 0; i < steps; ++i) {
+      const Eigen::Vector2d s = a + (b - a) * (static_cast<double>(i) / steps);
+      const Eigen::Vector2d t = a + (b - a) * (static_cast<double>(i + 1) / steps);
+      for (int y = clamp_cell(std::min(s.y(), t.y()) - curve_edge, ny); y <= clamp_cell(std::max(s.y(), t.y()) + curve_edge, ny); ++y) {
+        for (int x = clamp_cell(std::min(s.x(), t.x()) - curve_edge, nx); x <= clamp_cell(std::max(s.x(), t.x()) + curve_edge, nx); ++x) {
+          std::vector<int>& bucket = grid[static_cast<size_t>(y) * nx + x];
+          if (bucket.empty() || bucket.back() != static_cast<int>(k)) bucket.push_back(static_cast<int>(k));
+        }
+      }
+    }
+  }
+  auto distance = [](const Eigen::Vector2d& q, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d d = b - a;
+    const double t = std::clamp((q - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (a + t * d - q).norm();
+  };
+  struct Cost {
+    double vertices = 0, gap = std::numeric_limits<double>::infinity(), length = 0;
+  };
+  // Cost of piece k along piece l, sampled at the midpoints of 64 parts of k.
+  auto cost_along = [&](int k, int l) {
+    const Eigen::Vector2d& a = p[static_cast<size_t>(pieces[static_cast<size_t>(k)][0])];
+    const Eigen::Vector2d& b = p[static_cast<size_t>(pieces[static_cast<size_t>(k)][1])];
+    const Eigen::Vector2d& c = p[static_cast<size_t>(pieces[static_cast<size_t>(l)][0])];
+    const Eigen::Vector2d& d = p[static_cast<size_t>(pieces[static_cast<size_t>(l)][1])];
+    constexpr int kSamples = 64;
+    const double part = (b - a).norm() / kSamples;
+    Cost cost;
+    for (int i = 0; i < kSamples; ++i) {
+      const double gap = distance(a + (b - a) * ((i + 0.5) / kSamples), c, d);
+      if (gap >= curve_edge) continue;
+      cost.vertices += 4.0 * part / std::max(gap, tol);
+      cost.gap = std::min(cost.gap, gap);
+      cost.length += part;
+    }
+    return cost;
+  };
+  // Summed per pair of curves (-1: the border), so that a near overlap cut into pieces by
+  // crossing curves counts as a whole.
+  std::unordered_set<uint64_t> tested;
+  std::map<std::pair<int, int>, Cost> totals;
+  for (const std::vector<int>& bucket : grid) {
+    for (size_t i = 0; i < bucket.size(); ++i) {
+      for (size_t j = i + 1; j < bucket.size(); ++j) {
+        const int k = std::min(bucket[i], bucket[j]), l = std::max(bucket[i], bucket[j]);
+        if (!tested.insert((static_cast<uint64_t>(k) << 32) | static_cast<uint32_t>(l)).second) continue;
+        const Eigen::Vector2d u = p[pieces[k][1]] - p[pieces[k][0]];
+        const Eigen::Vector2d v = p[pieces[l][1]] - p[pieces[l][0]];
+        if (std::abs(u.x() * v.y() - u.y() * v.x()) > 0.2 * u.norm() * v.norm()) continue;
+        Cost cost = cost_along(k, l);
+        const Cost other = cost_along(l, k);
+        if (other.vertices > cost.vertices) cost = other;
+        if (cost.vertices == 0.0) continue;
+        const std::vector<int>& a = arrangement.piece_owners()[static_cast<size_t>(k)];
+        const std::vector<int>& b = arrangement.piece_owners()[static_cast<size_t>(l)];
+        const int ca = a.empty() ? -1 : a.front(), cb = b.empty() ? -1 : b.front();
+        Cost& total = totals[{std::min(ca, cb), std::max(ca, cb)}];
+        total.vertices += cost.vertices;
+        total.gap = std::min(total.gap, cost.gap);
+        total.length += cost.length;
+      }
+    }
+  }
+  Cost worst;
+  std::pair<int, int> pair(-1, -1);
+  for (const auto& [curves, cost] : totals) {
+    if (cost.vertices > worst.vertices) {
+      worst = cost;
+      pair = curves;
+    }
+  }
+  if (worst.vertices <= vertex_budget || pair.second < 0) return;
+  std::string where, what;
+  if (pair.first < 0) {
+    where = fmt::format("curves[{}]", pair.second);
+    what = "runs within {:.3g} px of the image border";
+  } else if (pair.first == pair.second) {
+    where = fmt::format("curves[{}]", pair.first);
+    what = "runs within {:.3g} px of itself";
+  } else {
+    where = fmt::format("curves[{}] and curves[{}]", pair.first, pair.second);
+    what = "run within {:.3g} px of each other";
+  }
+  throw Error(where, fmt::format(fmt::runtime(what), worst.gap) +
+                         fmt::format(" along {:.3g} px, which would take about {:.2g} vertices "
+                                     "(the limit is {:.3g}); move them apart, or closer than {:.2g} "
+                                     "px to merge them",
+                                     worst.length, worst.vertices, vertex_budget, tol));
+}
+
+// Names the curves responsible for refinement that ran into its vertex cap: the densest part of
+// the mesh is where input features are closest, and the two curves closest to each other there
+// are the ones to move apart or join.
+[[noreturn]] void ThrowRefinementCap(const Cdtp& cdt, const Arrangement& arrangement,
+                                     size_t vertex_cap, double width, double height) {
+  const double cell = std::max(1.0, std::sqrt(width * height / 4096.0));
+  const int nx = static_cast<int>(std::ceil(width / cell)) + 1;
+  const int ny = static_cast<int>(std::ceil(height / cell)) + 1;
+  std::vector<int> count(static_cast<size_t>(nx) * ny, 0);
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    const int x = std::clamp(static_cast<int>(v->point().x() / cell), 0, nx - 1);
+    const int y = std::clamp(static_cast<int>(v->point().y() / cell), 0, ny - 1);
+    ++count[static_cast<size_t>(y) * nx + x];
+  }
+  const size_t densest = static_cast<size_t>(std::max_element(count.begin(), count.end()) - count.begin());
+  const Eigen::Vector2d centre((static_cast<double>(densest % nx) + 0.5) * cell,
+                               (static_cast<double>(densest / nx) + 0.5) * cell);
+  const std::vector<Eigen::Vector2d>& p = arrangement.points();
+  auto point_segment = [](const Eigen::Vector2d& q, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d d = b - a;
+    const double t = std::clamp((q - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (a + t * d - q).norm();
+  };
+  // Pieces near the densest cell, and the closest pair of them from different curves (pieces
+  // meet only at endpoints, so their distance is that of an endpoint to the other piece).
+  std::vector<int> near;
+  for (size_t k = 0; k < arrangement.pieces().size(); ++k) {
+    const auto& piece = arrangement.pieces()[k];
+    if (point_segment(centre, p[static_cast<size_t>(piece[0])], p[static_cast<size_t>(piece[1])]) <= cell) {
+      near.push_back(static_cast<int>(k));
+    }
+  }
+  double best = std::numeric_limits<double>::infinity();
+  std::pair<int, int> curves(-1, -1);
+  for (int k : near) {
+    for (int l : near) {
+      const auto& s = arrangement.pieces()[static_cast<size_t>(k)];
+      const auto& t = arrangement.pieces()[static_cast<size_t>(l)];
+      if (s[0] == t[0] || s[0] == t[1] || s[1] == t[0] || s[1] == t[1]) continue;
+      for (int a : arrangement.piece_owners()[static_cast<size_t>(k)]) {
+        for (int b : arrangement.piece_owners()[static_cast<size_t>(l)]) {
+          if (a >= b) continue;
+          const double d = std::min({point_segment(p[s[0]], p[t[0]], p[t[1]]),
+                                     point_segment(p[s[1]], p[t[0]], p[t[1]]),
+                                     point_segment(p[t[0]], p[s[0]], p[s[1]]),
+                                     point_segment(p[t[1]], p[s[0]], p[s[1]])});
+          if (d < best) {
+            best = d;
+            curves = {a, b};
+          }
+        }
+      }
+    }
+  }
+  const std::string problem = fmt::format(
+      "refinement reached the cap of {} vertices, most of them near {}", vertex_cap,
+      FormatPoint(centre));
+  if (curves.first < 0) throw Error("curves", problem + ", where input features nearly touch");
+  throw Error(fmt::format("curves[{}] and curves[{}]", curves.first, curves.second),
+              fmt::format("{}, where these curves come within {:.3g} px of each other; move them "
+                          "apart or make them meet",
+                          problem, best));
+}
+
 }  // namespace
+
+double ImageMeshTolerance(int width, int height) { return 1e-6 * std::hypot(width, height); }
 
 ImageMesh TriangulateImage(int width, int height, const std::vector<ImageCurve>& curves,
                            const std::vector<Eigen::Vector2d>& points,
@@ -420,29 +872,67 @@ ImageMesh TriangulateImage(int width, int height, const std::vector<ImageCurve>&
       options.curve_edge_px > 0.0 ? options.curve_edge_px : options.max_edge_px / 2.0;
   Validate(width, height, curves, points, options, curve_edge);
   const auto start = std::chrono::steady_clock::now();
-
-  Cdtp cdt;
   const double w = width, h = height;
-  const std::array<Point, 4> corners = {Point(0, 0), Point(w, 0), Point(w, h), Point(0, h)};
-  cdt.insert_constraint(corners.begin(), corners.end(), /*close=*/true);
 
-  std::vector<Cdtp::Constraint_id> ids;
-  std::vector<std::array<Eigen::Vector2d, 2>> segments;
-  for (const ImageCurve& curve : curves) {
-    std::vector<Point> p;
-    p.reserve(curve.points.size());
-    for (const Eigen::Vector2d& q : curve.points) p.emplace_back(q.x(), q.y());
-    ids.push_back(cdt.insert_constraint(p.begin(), p.end(), curve.closed));
-    const size_t n = curve.points.size();
-    for (size_t i = 0; i + 1 < n + (curve.closed ? 1 : 0); ++i) {
-      segments.push_back({curve.points[i], curve.points[(i + 1) % n]});
+  // The arrangement: corners, input points and pins first (so that they keep their coordinates
+  // when something computed lands within tol of them), then the border and curve segments.
+  const double tolerance = ImageMeshTolerance(width, height);
+  Arrangement arrangement(w, h, tolerance);
+  const int corners[4] = {arrangement.AddPoint({0, 0}), arrangement.AddPoint({w, 0}),
+                          arrangement.AddPoint({w, h}), arrangement.AddPoint({0, h})};
+  std::vector<std::vector<int>> curve_ids(curves.size());
+  for (size_t c = 0; c < curves.size(); ++c) {
+    for (const Eigen::Vector2d& q : curves[c].points) curve_ids[c].push_back(arrangement.AddPoint(q));
+  }
+  std::vector<int> pin_ids;
+  pin_ids.reserve(points.size());
+  for (const Eigen::Vector2d& q : points) pin_ids.push_back(arrangement.AddPoint(q));
+  for (int i = 0; i < 4; ++i) arrangement.AddSegment(corners[i], corners[(i + 1) % 4], -1);
+  std::vector<std::vector<int>> curve_segments(curves.size());
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const size_t n = curve_ids[c].size();
+    for (size_t i = 0; i + 1 < n + (curves[c].closed ? 1 : 0); ++i) {
+      curve_segments[c].push_back(
+          arrangement.AddSegment(curve_ids[c][i], curve_ids[c][(i + 1) % n], static_cast<int>(c)));
     }
   }
-  // Pins after the curves: a pin on a curve splits the curve's constraint there, which the
-  // constraint hierarchy records, so the pin also appears in that curve's chain.
-  std::vector<VertexHandle> pins;
-  pins.reserve(points.size());
-  for (const Eigen::Vector2d& q : points) pins.push_back(cdt.insert(Point(q.x(), q.y())));
+  arrangement.Resolve();
+  double curve_length = 0.0;
+  for (size_t k = 0; k < arrangement.pieces().size(); ++k) {
+    if (arrangement.piece_owners()[k].empty()) continue;
+    const auto& piece = arrangement.pieces()[k];
+    curve_length += (arrangement.points()[static_cast<size_t>(piece[1])] -
+                     arrangement.points()[static_cast<size_t>(piece[0])]).norm();
+  }
+  const double expected = 2.4 * w * h / (options.max_edge_px * options.max_edge_px) +
+                          8.0 * curve_length / curve_edge + 4.0 * arrangement.points().size();
+  const size_t vertex_cap = static_cast<size_t>(10.0 * expected) + 100000;
+  CheckNearOverlaps(arrangement, w, h, curve_edge, tolerance, static_cast<double>(vertex_cap));
+
+  // CGAL gets the points, then the pieces between them as constraints: none crosses another or
+  // passes through a point, so no intersection is ever constructed.
+  Cdtp cdt;
+  const std::vector<Eigen::Vector2d>& arrangement_points = arrangement.points();
+  std::vector<VertexHandle> handles;
+  handles.reserve(arrangement_points.size());
+  VertexHandle hint;
+  for (const Eigen::Vector2d& q : arrangement_points) {
+    hint = hint == VertexHandle() ? cdt.insert(Point(q.x(), q.y()))
+                                  : cdt.insert(Point(q.x(), q.y()), hint->face());
+    handles.push_back(hint);
+  }
+  std::vector<Cdtp::Constraint_id> piece_ids;
+  std::vector<std::array<Eigen::Vector2d, 2>> segments;
+  piece_ids.reserve(arrangement.pieces().size());
+  for (size_t k = 0; k < arrangement.pieces().size(); ++k) {
+    const auto& piece = arrangement.pieces()[k];
+    piece_ids.push_back(cdt.insert_constraint(handles[static_cast<size_t>(piece[0])],
+                                              handles[static_cast<size_t>(piece[1])]));
+    if (!arrangement.piece_owners()[k].empty()) {
+      segments.push_back({arrangement_points[static_cast<size_t>(piece[0])],
+                          arrangement_points[static_cast<size_t>(piece[1])]});
+    }
+  }
 
   const double grading_distance = (options.max_edge_px - curve_edge) / kGrading;
   const CurveDistance distance(segments, w, h, grading_distance);
@@ -451,15 +941,18 @@ ImageMesh TriangulateImage(int width, int height, const std::vector<ImageCurve>&
                                 segments.empty() || grading_distance <= 0.0 ? nullptr : &distance);
   CGAL::Delaunay_mesher_2<Cdtp, GradedCriteria> mesher(cdt, criteria);
   mesher.init();
-  // Above the guaranteed angle bound refinement may not terminate; stop it at ten times the
-  // vertex count it should reach (the mesh is still valid, only some angles stay smaller).
-  double curve_length = 0.0;
-  for (const auto& s : segments) curve_length += (s[1] - s[0]).norm();
-  const double expected = 2.4 * w * h / (options.max_edge_px * options.max_edge_px) +
-                          8.0 * curve_length / curve_edge + 4.0 * points.size();
-  const size_t vertex_cap = static_cast<size_t>(10.0 * expected) + 100000;
-  while (!mesher.is_refinement_done() && cdt.number_of_vertices() < vertex_cap) {
-    for (int k = 0; k < 1024 && !mesher.is_refinement_done(); ++k) mesher.try_one_step_refine_mesh();
+  // Refinement is bounded: at most vertex_cap vertices, and as many steps (a step that inserts
+  // nothing only drops a face or an edge from a queue, so steps are also bounded). Up to the
+  // guaranteed angle bound refinement terminates, and a cap means input features so close over
+  // so long that the mesh would be enormous: refused, naming the curves. Above the bound the
+  // mesh is kept as it is (valid, only some angles stay smaller), as documented.
+  const size_t step_cap = 8 * vertex_cap;
+  size_t steps = 0;
+  while (!mesher.is_refinement_done() && cdt.number_of_vertices() < vertex_cap && steps < step_cap) {
+    for (int k = 0; k < 1024 && !mesher.is_refinement_done(); ++k, ++steps) mesher.try_one_step_refine_mesh();
+  }
+  if (!mesher.is_refinement_done() && options.min_angle_deg <= kGuaranteedAngleDeg) {
+    ThrowRefinementCap(cdt, arrangement, vertex_cap, w, h);
   }
 
   ImageMesh result;
@@ -480,30 +973,40 @@ ImageMesh TriangulateImage(int width, int height, const std::vector<ImageCurve>&
     ++face;
   }
 
+  // Each curve's chain: the refined vertices of the pieces of its segments, in order.
+  std::vector<std::vector<VertexHandle>> piece_vertices(piece_ids.size());
   result.curve_vertices.resize(curves.size());
   result.curve_point_positions.resize(curves.size());
   result.curve_interior_faces.resize(curves.size());
   for (size_t c = 0; c < curves.size(); ++c) {
     const std::string where = fmt::format("curves[{}]", c);
-    std::vector<VertexHandle> chain(cdt.vertices_in_constraint_begin(ids[c]),
-                                    cdt.vertices_in_constraint_end(ids[c]));
-    // Closed curves come back with the first vertex repeated at the end.
-    if (curves[c].closed && chain.size() > 1 && chain.front() == chain.back()) chain.pop_back();
+    std::vector<VertexHandle> chain;
+    std::vector<int>& positions_in_chain = result.curve_point_positions[c];
+    for (size_t i = 0; i < curve_segments[c].size(); ++i) {
+      const int s = curve_segments[c][i];
+      const std::vector<int>& links = arrangement.chains()[static_cast<size_t>(s)];
+      if (chain.empty()) chain.push_back(handles[static_cast<size_t>(links.front())]);
+      positions_in_chain.push_back(static_cast<int>(chain.size()) - 1);
+      for (size_t l = 0; l + 1 < links.size(); ++l) {
+        const size_t k = static_cast<size_t>(arrangement.piece_of(s, static_cast<int>(l)));
+        if (piece_vertices[k].empty()) {
+          piece_vertices[k].assign(cdt.vertices_in_constraint_begin(piece_ids[k]),
+                                   cdt.vertices_in_constraint_end(piece_ids[k]));
+        }
+        const std::vector<VertexHandle>& run = piece_vertices[k];
+        const bool forward = run.front() == handles[static_cast<size_t>(links[l])];
+        for (size_t j = 1; j < run.size(); ++j) chain.push_back(forward ? run[j] : run[run.size() - 1 - j]);
+      }
+    }
+    if (curves[c].closed) {
+      // The last segment ends where the first began.
+      if (chain.size() > 1) chain.pop_back();
+    } else {
+      positions_in_chain.push_back(static_cast<int>(chain.size()) - 1);
+    }
     std::vector<int>& vertices = result.curve_vertices[c];
     vertices.reserve(chain.size());
     for (const VertexHandle& v : chain) vertices.push_back(v->info().index);
-    // Input points were inserted exactly, so their vertices carry exactly their coordinates and
-    // appear in input order along the chain.
-    std::vector<int>& positions_in_chain = result.curve_point_positions[c];
-    size_t next = 0;
-    for (size_t i = 0; i < curves[c].points.size(); ++i) {
-      const Point p(curves[c].points[i].x(), curves[c].points[i].y());
-      while (next < chain.size() && chain[next]->point() != p) ++next;
-      if (next == chain.size()) {
-        throw Error(where, fmt::format("internal error: point {} is not on the curve's chain", i));
-      }
-      positions_in_chain.push_back(static_cast<int>(next));
-    }
     if (curves[c].closed) {
       double twice_area = 0.0;
       const std::vector<Eigen::Vector2d>& p = curves[c].points;
@@ -512,11 +1015,11 @@ ImageMesh TriangulateImage(int width, int height, const std::vector<ImageCurve>&
         const Eigen::Vector2d& b = p[(i + 1) % p.size()];
         twice_area += a.x() * b.y() - a.y() * b.x();
       }
-      result.curve_interior_faces[c] = InteriorFaces(cdt, chain, twice_area > 0.0, face, where);
+      result.curve_interior_faces[c] = InteriorFaces(cdt, chain, twice_area > 0.0, face, tolerance, where);
     }
   }
-  result.point_vertices.reserve(pins.size());
-  for (const VertexHandle& v : pins) result.point_vertices.push_back(v->info().index);
+  result.point_vertices.reserve(pin_ids.size());
+  for (int id : pin_ids) result.point_vertices.push_back(handles[static_cast<size_t>(id)]->info().index);
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -485,14 +485,19 @@ TEST(ImageMesh, ThirtyDegreesTerminates) {
   EXPECT_GE(FractionAtLeast(a.min_angles_away, options.min_angle_deg - 1), 0.95);
 }
 
-// Many random segments (some very short, some ending on the border), random
-// polygons and pins: nothing may crash, and the contract holds.
-// Disabled: with 60 random segments, 4 random polygons and 31 pins on 640x480 (seeds 1-4) the
-// Epick triangulation or its refinement does not finish (a walk in locate() that never ends,
-// seen with near T-junctions); it is kept as the reproduction of that open problem.
-TEST(ImageMesh, DISABLED_RandomCurvesStress) {
+// Many random segments (some very short, some ending on the border), random polygons and pins:
+// nothing may crash, every seed finishes (refinement is capped; the vertex count is checked
+// against a bound, never the time), and the contract holds.
+// What made this hang before the input was resolved into an exact arrangement: the last pin, the
+// midpoint of curves[5] computed in floating point. It lies within 1e-14 px of the segment but
+// (for seeds 3 and 4) not exactly on it, so CGAL inserted it beside the constraint, in a triangle
+// flat to rounding error, and refinement split the constraint towards it forever (seed 4 also
+// crashed). For seed 2 the pin is exactly on the segment, but curves[9] crosses the segment, CGAL
+// split the constraint at the rounded crossing point and the pin was off the new piece by 1e-14
+// px: the same near T-junction. Now such a pin splits the segment before CGAL sees it.
+TEST(ImageMesh, RandomCurvesStress) {
   const int width = 640, height = 480;
-  for (unsigned seed = 1; seed <= 4; ++seed) {
+  for (unsigned seed = 1; seed <= 16; ++seed) {
     std::mt19937 random(seed);
     std::uniform_real_distribution<double> x(0, width), y(0, height), unit(0, 1);
     std::vector<ImageCurve> curves;
@@ -500,9 +505,7 @@ TEST(ImageMesh, DISABLED_RandomCurvesStress) {
       Vector2d a(x(random), y(random)), b(x(random), y(random));
       if (i % 10 == 1) b = Vector2d(0, y(random));                 // ends on the border
       if (i % 10 == 2) b = a + Vector2d(1e-3, 0);                   // very short
-      // Left out, because they hang or crash CGAL's refinement with inexact constructions (see
-      // the report of this test's commit): an endpoint within rounding error of another segment
-      // (a near T-junction), and two segments within 1e-6 px of each other over their length.
+      // Near T-junctions and near overlaps are in image_mesh_degenerate_test.cc.
       a = a.cwiseMax(Vector2d(0, 0)).cwiseMin(Vector2d(width, height));
       b = b.cwiseMax(Vector2d(0, 0)).cwiseMin(Vector2d(width, height));
       curves.push_back({{a, b}, false});
@@ -525,6 +528,8 @@ TEST(ImageMesh, DISABLED_RandomCurvesStress) {
     const ImageMesh m = TriangulateImage(width, height, curves, pins, options);
     const Analysis a = Analyze(m, {}, 0);
     std::printf("stress seed %u: %d vertices, %.3f s\n", seed, a.vertices, m.seconds);
+    // The refinement cap (ten times the expected count plus 1e5) is far above a normal result.
+    EXPECT_LT(a.vertices, 100000);
     ExpectValidDomain(m, a, width, height, options);
     ExpectChainsFollowCurves(m, a, curves);
     const Positions p = m.mesh.positions();

@@ -44,7 +44,8 @@ struct ImageMesh {
   /// its last point, including the vertices refinement and curve crossings inserted, and pins
   /// lying on the curve. Consecutive vertices share a mesh edge. Closed curves do not repeat the
   /// first vertex at the end. Input points are vertices at exactly their coordinates; crossing
-  /// and refinement vertices lie on the polyline up to rounding (about 1e-13 px).
+  /// and refinement vertices lie on the polyline up to rounding (about 1e-13 px). Only
+  /// near-degenerate input changes this, by at most the tolerance: see TriangulateImage.
   std::vector<std::vector<int>> curve_vertices;
   /// Per input curve: for each input point of the curve, its index in curve_vertices.
   std::vector<std::vector<int>> curve_point_positions;
@@ -52,11 +53,16 @@ struct ImageMesh {
   /// inside the polygon), in increasing order. Their area is the polygon's area.
   std::vector<std::vector<int>> curve_interior_faces;
   /// Per input point (pins), in input order: its mesh vertex, at exactly the pin's coordinates
-  /// (pins at the same place share one vertex; a pin on a curve is also in its chain).
+  /// (pins at the same place, or within the tolerance, share one vertex; a pin on a curve, or
+  /// within the tolerance of it, is also in its chain).
   std::vector<int> point_vertices;
   /// Seconds spent triangulating and refining (after validation, before building `mesh`).
   double seconds = 0.0;
 };
+
+/// The tolerance of TriangulateImage, in pixels: 1e-6 times the image diagonal (about 1.2e-3 px
+/// for 1000x700). Far above rounding error (1e-13 px) and far below anything visible.
+double ImageMeshTolerance(int width, int height);
 
 /// Triangulates [0, width] x [0, height] with the curves and points inserted exactly.
 /// Throws formwork::Error with a one-line message naming the element ("curves[2]", "points[0]")
@@ -66,6 +72,25 @@ struct ImageMesh {
 /// options, or sizes that would make more than about 2e7 vertices. Everything is checked before
 /// anything is built. Open curves may cross themselves, each other and closed ones; curves may
 /// overlap each other or the border collinearly, and pins may lie on curves.
+///
+/// Near-degenerate input is resolved at tol = ImageMeshTolerance(width, height) before
+/// triangulating: points (curve points, pins, crossings) closer than tol to each other become one
+/// vertex, at the coordinates of the first in the order corners, curves (in order), pins,
+/// crossings; points within tol of the border are moved onto it; a point within tol of a curve
+/// segment (a pin or curve end at a computed point of another curve) becomes a vertex of that
+/// curve's chain; parts of curves closer than tol to each other along their length become one
+/// chain of shared edges. Input points therefore keep exactly their coordinates unless another
+/// input point or the border is within tol of them, and chains lie on their polylines up to tol.
+/// A segment shorter than tol contributes one vertex to its chain (curve_point_positions of its
+/// two points are then equal). Also throws, naming the curves, when a closed curve is narrower
+/// than tol somewhere, and when curves run so close to each other (or to the border, or to
+/// themselves) over such a length that refinement would need more than about ten times the
+/// expected vertex count: "curves[0] and curves[2]: run within 0.005 px of each other along 617
+/// px, which would take about 4.8e+05 vertices (the limit is 2.44e+05); ...". That estimate is
+/// made before refinement; refinement itself stops at the same vertex cap whatever happens, and
+/// throws naming the curves nearest the densest part of the mesh (with min_angle_deg above
+/// about 20.7, where refinement may legitimately not terminate, it stops silently instead, as
+/// documented for min_angle_deg). So every input finishes in bounded time.
 ImageMesh TriangulateImage(int width, int height, const std::vector<ImageCurve>& curves,
                            const std::vector<Eigen::Vector2d>& points, const ImageMeshOptions& options);
 
