@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <unordered_set>
 
 #include <fmt/format.h>
 
+#include "formwork/energy_support.h"
 #include "formwork/error.h"
 #include "formwork/geometry.h"
 #include "planar_deformation.h"
@@ -35,10 +37,12 @@ struct BuiltTerm {
 
 class ProblemBuilder {
  public:
+  // `num_threads`: how many threads the per-evaluation cache uses (the solver's).
   ProblemBuilder(const Mesh& reference, const PluginRegistry& registry, double* positions,
-                 const Eigen::VectorXd* vertex_weights)
+                 const Eigen::VectorXd* vertex_weights, int num_threads)
       : reference_(reference), registry_(registry), positions_(positions),
-        vertex_weights_(vertex_weights) {}
+        vertex_weights_(vertex_weights), cache_(std::make_unique<EvaluationCache>(num_threads)),
+        problem_(ProblemOptions(cache_.get())) {}
 
   std::unique_ptr<EnergyBlock> Create(const std::string& id, ParameterValues parameters,
                                       const std::string& owner) const {
@@ -61,6 +65,7 @@ class ProblemBuilder {
     term->context.targets = targets;
     term->context.vertex_weights = vertex_weights_;
     term->context.selection = selection;
+    term->context.cache = use_cache_ ? cache_.get() : nullptr;
     std::vector<ceres::ResidualBlockId> before;
     problem_.GetResidualBlocks(&before);
     const std::unordered_set<ceres::ResidualBlockId> old(before.begin(), before.end());
@@ -91,12 +96,25 @@ class ProblemBuilder {
   }
 
   ceres::Problem& problem() { return problem_; }
+  const EvaluationCache& cache() const { return *cache_; }
 
  private:
+  // Shared per-evaluation quantities (normals, areas, curvature tensors) are computed once per
+  // evaluation point by the cache, which the problem runs before every evaluation.
+  static ceres::Problem::Options ProblemOptions(EvaluationCache* cache) {
+    ceres::Problem::Options options;
+    options.evaluation_callback = cache;
+    return options;
+  }
+
   const Mesh& reference_;
   const PluginRegistry& registry_;
   double* positions_;
   const Eigen::VectorXd* vertex_weights_;
+  std::unique_ptr<EvaluationCache> cache_;  // before problem_, which refers to it
+  // FORMWORK_NO_EVALUATION_CACHE=1 leaves every cost function computing everything itself
+  // (benchmarks of the cache against no cache; the results agree to rounding).
+  bool use_cache_ = std::getenv("FORMWORK_NO_EVALUATION_CACHE") == nullptr;
   ceres::Problem problem_;
   std::vector<std::unique_ptr<BuiltTerm>> terms_;
 };
@@ -194,7 +212,7 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
     for (int v = 0; v < num_vertices; ++v) {
       if (hard[v]) x.row(v) = position_targets.row(v);
     }
-    ProblemBuilder builder(reference, registry, x.data(), vertex_weights);
+    ProblemBuilder builder(reference, registry, x.data(), vertex_weights, setup.solver.num_threads);
     const DeformationWeights& w = setup.weights;
     if (w.conformal > 0) {
       ParameterValues p{{"weight", w.conformal}, {"form", w.conformal_form}};

@@ -19,6 +19,8 @@ class Problem;
 
 namespace formwork {
 
+class EvaluationCache;  // energy_support.h
+
 /// What a constraint applies to and what it asks for. Preservation energies ignore it.
 struct EnergySelection {
   const SurfacePath* path = nullptr;        ///< length, normal and path curvature constraints
@@ -45,6 +47,11 @@ struct EnergyContext {
   const Eigen::VectorXd* vertex_weights = nullptr;
   /// What a constraint block acts on.
   EnergySelection selection;
+  /// Optional per-evaluation cache of the problem (energy_support.h), set as the
+  /// ceres::Problem's EvaluationCallback by whoever created the problem. Energies whose
+  /// residual blocks share work (normals, areas, curvature tensors) may register their shared
+  /// quantities with it; null means every cost function computes everything itself.
+  EvaluationCache* cache = nullptr;
 };
 
 /// A configured energy term. Instances come from EnergyBlockDescriptor::create.
