@@ -65,6 +65,9 @@ CholmodNormalEquations::CholmodNormalEquations(int num_threads) : num_threads_(n
 }
 
 CholmodNormalEquations::~CholmodNormalEquations() {
+  if (solve_x_ != nullptr) cholmod_free_dense(&solve_x_, &common_);
+  if (solve_y_ != nullptr) cholmod_free_dense(&solve_y_, &common_);
+  if (solve_e_ != nullptr) cholmod_free_dense(&solve_e_, &common_);
   if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
   cholmod_finish(&common_);
 }
@@ -73,6 +76,7 @@ void CholmodNormalEquations::SetPattern(int n, const std::vector<int>& column_st
                                         const std::vector<int>& row_indices,
                                         const std::vector<int>& block_starts) {
   if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
+  have_factor_ = false;
   n_ = n;
   column_starts_ = column_starts;
   row_indices_ = row_indices;
@@ -165,6 +169,45 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
   jtj.packed = 1;
 
   const ScopedBlasThreads blas_threads(num_threads_);
+  const int num_blocks = block_starts_.empty() ? n : static_cast<int>(block_starts_.size()) - 1;
+  // The reuse policy counts work, not wall time, so that a solve is deterministic whatever the
+  // load: one CG iteration (two triangular solves through L and one product with J^T J) is
+  // taken to cost kTriangularSlowdown times its flops against the factorization's flops, since
+  // the solves run at BLAS-2, memory-bound speed and the factorization at BLAS-3 speed (on
+  // bunny00: 1.32 GFlop factorized in about 0.35 s, CG iterations of 32 MFlop in 20-40 ms).
+  constexpr double kTriangularSlowdown = 3.0;
+  const double iteration_flops =
+      kTriangularSlowdown * (4.0 * lnz_ + 4.0 * static_cast<double>(row_indices_.size()) + 12.0 * n);
+  const int per_factorization =
+      iteration_flops > 0 ? static_cast<int>(factorization_flops_ / iteration_flops) : 0;
+  const bool skip = skip_steps_ > 0;
+  if (skip) --skip_steps_;
+  if (reuse_.enabled && have_factor_ && num_blocks >= reuse_.min_blocks && !skip &&
+      cg_iterations_ < per_factorization) {
+    // Give up once this CG has cost half a factorization, or the CG work since the last
+    // factorization would exceed one: a fresh preconditioner is then cheaper than slow CG.
+    const int budget = std::min({reuse_.max_iterations, std::max(1, per_factorization / 2),
+                                 per_factorization - cg_iterations_});
+    const auto cg_start = std::chrono::steady_clock::now();
+    const bool solved = SolveByReuse(values, rhs, solution, budget, &result);
+    const double cg_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - cg_start).count();
+    cg_iterations_ += result.cg_iterations;
+    if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
+      std::fprintf(stderr, "cholmod: CG with the last factorization: %s after %d iterations, %.3f s\n",
+                   solved ? "converged" : "not converged", result.cg_iterations, cg_seconds);
+    }
+    // After a failure the next 1, 2, 4, ... steps (consecutive failures) factorize directly.
+    failures_ = solved ? 0 : std::min(failures_ + 1, 10);
+    if (!solved) skip_steps_ = 1 << (failures_ - 1);
+    if (solved) {
+      result.ok = true;
+      result.factor_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return result;
+    }
+    // Not converged: factorize this matrix below (the CG time is still counted).
+  }
   if (factor_ == nullptr) {
     factor_ = Analyze(&jtj);
     if (factor_ == nullptr) {
@@ -173,6 +216,8 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
       return result;
     }
     ++symbolic_factorizations_;
+    factorization_flops_ = common_.fl;
+    lnz_ = common_.lnz;
     if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
       std::fprintf(stderr, "cholmod: n %d nnz(upper) %zu lnz %.0f flops %.3g ordering %d analysis %.3f s\n", n,
                    row_indices_.size(), common_.lnz, common_.fl, factor_->ordering,
@@ -203,11 +248,14 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
   b.xtype = CHOLMOD_REAL;
   b.dtype = CHOLMOD_DOUBLE;
   std::string last_error = "J^T J is not positive definite";
+  have_factor_ = false;
   for (double shift : relative_shifts) {
     const double lambda = shift * max_diagonal;
     double beta[2] = {lambda, 0.0};
+    const auto factorize_start = std::chrono::steady_clock::now();
     const int ok = cholmod_factorize_p(&jtj, beta, nullptr, 0, factor_, &common_);
     ++numeric_factorizations_;
+    result.factorized = true;
     if (!ok || common_.status == CHOLMOD_NOT_POSDEF || factor_->minor < factor_->n) {
       last_error = "J^T J + " + std::to_string(lambda) + " I is not positive definite (column " +
                    std::to_string(factor_->minor) + " of " + std::to_string(n) + ")";
@@ -229,12 +277,99 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
     }
     result.ok = true;
     result.regularization = lambda;
+    // The factor (of J^T J + lambda I) is the preconditioner of the next steps.
+    have_factor_ = true;
+    factorization_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - factorize_start).count();
+    cg_iterations_ = 0;
+    if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
+      std::fprintf(stderr, "cholmod: numeric factorization %.3f s\n", factorization_seconds_);
+    }
     break;
   }
   if (!result.ok) result.error = last_error;
   result.factor_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+void CholmodNormalEquations::Multiply(const double* values, const double* x, double* y) const {
+  std::fill(y, y + n_, 0.0);
+  for (int j = 0; j < n_; ++j) {
+    const double xj = x[j];
+    double yj = 0.0;
+    for (int k = column_starts_[j]; k < column_starts_[j + 1]; ++k) {
+      const int i = row_indices_[k];
+      const double a = values[k];
+      y[i] += a * xj;
+      if (i != j) yj += a * x[i];
+    }
+    y[j] += yj;
+  }
+}
+
+bool CholmodNormalEquations::SolveByReuse(const double* values, const double* rhs,
+                                          double* solution, int max_iterations, Result* result) {
+  const int n = n_;
+  const size_t size = static_cast<size_t>(n);
+  auto dot = [n](const double* a, const double* b) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += a[i] * b[i];
+    return sum;
+  };
+  const double rhs_norm = std::sqrt(dot(rhs, rhs));
+  if (!std::isfinite(rhs_norm)) return false;
+  if (rhs_norm == 0.0) {
+    std::fill(solution, solution + n, 0.0);
+    return true;
+  }
+  std::vector<double> r(rhs, rhs + n), z(size), p(size), q(size), x(size, 0.0);
+  cholmod_dense b{};
+  b.nrow = size;
+  b.ncol = 1;
+  b.nzmax = size;
+  b.d = size;
+  b.xtype = CHOLMOD_REAL;
+  b.dtype = CHOLMOD_DOUBLE;
+  // z = M^-1 r with M the last factorization (cholmod_solve2 reuses its workspaces).
+  auto precondition = [&]() {
+    b.x = r.data();
+    if (!cholmod_solve2(CHOLMOD_A, factor_, &b, nullptr, &solve_x_, nullptr, &solve_y_, &solve_e_,
+                        &common_)) {
+      return false;
+    }
+    const double* values_z = static_cast<const double*>(solve_x_->x);
+    std::copy(values_z, values_z + n, z.begin());
+    return true;
+  };
+  if (!precondition()) return false;
+  p = z;
+  double rz = dot(r.data(), z.data());
+  const double target = reuse_.tolerance * rhs_norm;
+  for (int k = 1; k <= max_iterations; ++k) {
+    Multiply(values, p.data(), q.data());
+    const double pq = dot(p.data(), q.data());
+    if (!(pq > 0.0) || !(rz > 0.0) || !std::isfinite(pq)) return false;  // breakdown
+    const double alpha = rz / pq;
+    for (int i = 0; i < n; ++i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+    }
+    result->cg_iterations = k;
+    const double r_norm = std::sqrt(dot(r.data(), r.data()));
+    if (!std::isfinite(r_norm)) return false;
+    if (r_norm <= target) {
+      result->relative_residual = r_norm / rhs_norm;
+      std::copy(x.begin(), x.end(), solution);
+      return true;
+    }
+    if (!precondition()) return false;
+    const double rz_next = dot(r.data(), z.data());
+    const double beta = rz_next / rz;
+    rz = rz_next;
+    for (int i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+  }
+  return false;
 }
 
 }  // namespace internal

@@ -32,17 +32,45 @@ class CholmodNormalEquations {
                   const std::vector<int>& row_indices,
                   const std::vector<int>& block_starts = {});
 
+  /// Reuse of the last factorization across Gauss-Newton steps (see Solve). Off by default.
+  struct Reuse {
+    bool enabled = false;
+    /// Only problems with at least this many non-empty parameter blocks reuse: below, one
+    /// factorization is cheap and the plain direct solve is kept.
+    int min_blocks = 2000;
+    /// Conjugate gradients stop when |A d - rhs| <= tolerance |rhs|.
+    double tolerance = 1e-3;
+    /// CG iterations before giving up and factorizing A (CG also gives up once its estimated
+    /// work reaches half a factorization's).
+    int max_iterations = 20;
+  };
+  void SetReuse(const Reuse& reuse) { reuse_ = reuse; }
+
   struct Result {
     bool ok = false;
     std::string error;              ///< why it failed, when !ok
     double regularization = 0.0;    ///< lambda of (J^T J + lambda I) actually factorized
-    double factor_seconds = 0.0;    ///< analysis (if any) + factorization + solves
+    double factor_seconds = 0.0;    ///< analysis (if any) + factorization + solves (+ CG)
+    bool factorized = false;        ///< a numeric factorization of these values was done
+    int cg_iterations = 0;          ///< conjugate-gradient iterations (reuse), 0 if direct
+    double relative_residual = 0.0;  ///< |A d - rhs| / |rhs| when CG solved it
   };
 
   /// Solves (J^T J + lambda I) d = rhs for d, with `values` the entries of J^T J on the
   /// pattern of SetPattern, lambda = 0 unless the factorization fails (J rank deficient); then
   /// lambda grows from 1e-12 to 1e-6 times max diag(J^T J). `rhs` and `solution` have n
   /// entries. Returns a Result with ok = false if no lambda gives a finite solution.
+  ///
+  /// With reuse enabled (SetReuse) and a factorization of an earlier matrix at hand, it first
+  /// solves J^T J d = rhs by conjugate gradients preconditioned with that factorization (the
+  /// Gauss-Newton matrix changes little from one step to the next, so CG converges in a few
+  /// iterations, each two triangular solves and one product with J^T J instead of a numeric
+  /// factorization). It factorizes the new matrix, as without reuse, when CG does not reach
+  /// the tolerance within max_iterations or half a factorization's estimated work, breaks
+  /// down, or when the CG work since the last factorization reaches one factorization's (a
+  /// fresh preconditioner is then cheaper than slow CG). After k consecutive failed CG
+  /// attempts the next 2^(k-1) steps factorize directly. The work is estimated from flop counts, not timed, so the choice,
+  /// and the iterates, do not depend on the machine's load.
   Result Solve(const double* values, const double* rhs, double* solution);
 
   int symbolic_factorizations() const { return symbolic_factorizations_; }
@@ -53,6 +81,11 @@ class CholmodNormalEquations {
   static constexpr int kMinBlocksForMetis = 2000;
 
   cholmod_factor* Analyze(cholmod_sparse* jtj);
+  // Preconditioned CG on the caller's values; false if it did not converge.
+  bool SolveByReuse(const double* values, const double* rhs, double* solution,
+                    int max_iterations, Result* result);
+  // y = A x for the symmetric A stored as the upper triangle on our pattern.
+  void Multiply(const double* values, const double* x, double* y) const;
 
   cholmod_common common_;
   cholmod_factor* factor_ = nullptr;
@@ -63,6 +96,19 @@ class CholmodNormalEquations {
   int num_threads_ = 1;
   int symbolic_factorizations_ = 0;
   int numeric_factorizations_ = 0;
+
+  Reuse reuse_;
+  bool have_factor_ = false;           // factor_ holds a valid numeric factorization
+  double factorization_seconds_ = 0.0;  // what the last one took
+  int cg_iterations_ = 0;               // CG iterations since then
+  double factorization_flops_ = 0.0;    // of one numeric factorization (CHOLMOD's estimate)
+  double lnz_ = 0.0;                    // nnz(L)
+  int failures_ = 0;                    // consecutive CG failures
+  int skip_steps_ = 0;                  // steps left that factorize without trying CG
+  // Reused CHOLMOD workspaces of the preconditioner solves (cholmod_solve2).
+  cholmod_dense* solve_x_ = nullptr;
+  cholmod_dense* solve_y_ = nullptr;
+  cholmod_dense* solve_e_ = nullptr;
 };
 
 }  // namespace internal

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "cholmod_normal_equations.h"
 #include "residual_evaluator.h"
@@ -34,6 +36,17 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
   ResidualEvaluator evaluator(problem, free, options.num_threads);
   evaluator.SetGroups(groups);
   CholmodNormalEquations normal_equations(options.num_threads);
+  CholmodNormalEquations::Reuse reuse;
+  const char* reuse_override = std::getenv("FORMWORK_FACTORIZATION_REUSE");
+  reuse.enabled = options.reuse_factorization &&
+                  !(reuse_override != nullptr && std::string(reuse_override) == "0");
+  reuse.tolerance = options.linear_tolerance;
+  if (const char* tolerance = std::getenv("FORMWORK_LINEAR_TOLERANCE")) {
+    reuse.tolerance = std::atof(tolerance);  // benchmarks; not validated beyond > 0
+    if (!(reuse.tolerance > 0.0 && reuse.tolerance < 1.0)) reuse.tolerance = options.linear_tolerance;
+  }
+  reuse.max_iterations = options.max_linear_iterations;
+  normal_equations.SetReuse(reuse);
   normal_equations.SetPattern(evaluator.num_columns(), evaluator.column_starts(),
                               evaluator.row_indices(), evaluator.block_starts());
 
@@ -109,6 +122,8 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
           normal_equations.Solve(equations.jtj.data(), rhs.data(), step.data());
       iteration.factor_seconds = solved.factor_seconds;
       iteration.regularization = solved.regularization;
+      iteration.linear_iterations = solved.cg_iterations;
+      iteration.factorized = solved.factorized;
       if (!solved.ok) return finish(false, "failed: " + solved.error);
 
       // Line search, 2.2.3 item 5. Only F is evaluated here, no Jacobian.

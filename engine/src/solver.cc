@@ -159,6 +159,14 @@ void Validate(const ceres::Problem& problem, const SolverOptions& options,
   CheckTolerance("gradient_tolerance", options.gradient_tolerance);
   CheckTolerance("step_tolerance", options.step_tolerance);
   CheckTolerance("function_tolerance", options.function_tolerance);
+  if (!(options.linear_tolerance > 0.0 && options.linear_tolerance < 1.0)) {
+    throw Error("SolverOptions.linear_tolerance",
+                "must be in (0, 1), got " + std::to_string(options.linear_tolerance));
+  }
+  if (options.max_linear_iterations < 1) {
+    throw Error("SolverOptions.max_linear_iterations",
+                "must be >= 1, got " + std::to_string(options.max_linear_iterations));
+  }
   if (groups.empty()) return;
   std::vector<ceres::ResidualBlockId> ids;
   problem.GetResidualBlocks(&ids);

@@ -48,6 +48,11 @@ struct IterationReport {
   double regularization = 0.0;
   /// Gauss-Newton only: how many trial points the line search evaluated for this step.
   int line_search_evaluations = 0;
+  /// Gauss-Newton only: conjugate-gradient iterations of this step's linear solve when the
+  /// last factorization was reused (SolverOptions::reuse_factorization); 0 for a direct solve.
+  int linear_iterations = 0;
+  /// Gauss-Newton only: whether this step did a numeric factorization of its own J^T J.
+  bool factorized = false;
   /// Energy of each NamedResidualGroup passed to Solve, in the same order, as sum r^2 over the
   /// group's residual blocks at x_k. Gauss-Newton fills it on every iteration; for
   /// Levenberg-Marquardt Ceres forbids evaluating during its solve, so it is filled only in the
@@ -73,6 +78,24 @@ struct SolverOptions {
   /// eps_F of 2.47: stop after the line search when |F_new - F| <= eps_F F (Ceres'
   /// function_tolerance has the same form).
   double function_tolerance = 1e-12;
+  /// Gauss-Newton: on problems with at least 2000 free parameter blocks, solve each step's
+  /// normal equations by conjugate gradients preconditioned with the last numeric
+  /// factorization, and factorize the new J^T J only when CG does not reach
+  /// `linear_tolerance` within `max_linear_iterations` (or half a factorization's work), or
+  /// when the CG work since the last factorization reaches that factorization's (work from
+  /// flop counts, so the iterates do not depend on the load); after k consecutive failed CG
+  /// attempts the next 2^(k-1) steps factorize directly. The step is the Gauss-Newton step to
+  /// the relative residual |J^T J d + J^T f| <= linear_tolerance |J^T f|, so the method (and
+  /// the line search and stopping tests on it) is unchanged; only the work per step is.
+  /// false: one factorization per step. FORMWORK_FACTORIZATION_REUSE=0 in the environment
+  /// turns it off too (benchmarks).
+  bool reuse_factorization = true;
+  /// In (0, 1). 1e-3: the step is the Gauss-Newton step to 3 digits, while Gauss-Newton itself
+  /// converges linearly on these energies (F at 30 iterations of the bunny00 drag agrees with
+  /// exact steps to 6 digits); 1e-6 needed as many CG iterations as a factorization costs.
+  double linear_tolerance = 1e-3;
+  int max_linear_iterations = 20;  ///< >= 1
+
   /// Threads for residual and Jacobian evaluation (Gauss-Newton's own evaluator, or Ceres for
   /// Levenberg-Marquardt), and for the BLAS under CHOLMOD's factorization when it is OpenBLAS.
   /// >= 1.
