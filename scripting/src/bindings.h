@@ -59,8 +59,10 @@ py::str Utf8(const std::string& text);
 /// text and Python's json module: exact, and the same data the CLI prints with --json.
 py::object JsonToPython(const nlohmann::json& json);
 
-/// The JSON document of a Python dict (through Python's json module), so dicts are validated by
-/// exactly the parsers of the corresponding files.
+/// The JSON document of a Python dict, list, str, number, bool or None (numpy arrays and scalars
+/// through their tolist()), so dicts are validated by exactly the parsers of the corresponding
+/// files. Non-finite floats become the strings "nan", "inf", "-inf", which those parsers refuse
+/// with a message naming the entry. Throws formwork::Error for other types.
 nlohmann::json PythonToJson(const py::object& object);
 
 /// Bridges a Python progress callable to SolverOptions::callback. The callable gets a dict

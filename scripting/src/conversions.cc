@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Checked conversions from numpy array-likes to the engine's Eigen types, and from engine text
 // and JSON to Python objects (see bindings.h).
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <pybind11/numpy.h>
 
 #include "bindings.h"
@@ -105,7 +107,34 @@ py::object JsonToPython(const nlohmann::json& json) {
 }
 
 nlohmann::json PythonToJson(const py::object& object) {
-  return nlohmann::json::parse(py::module_::import("json").attr("dumps")(object).cast<std::string>());
+  if (object.is_none()) return nullptr;
+  // bool before int: Python's True is an int too.
+  if (py::isinstance<py::bool_>(object)) return object.cast<bool>();
+  if (py::isinstance<py::int_>(object)) return object.cast<long long>();
+  if (py::isinstance<py::float_>(object)) {
+    const double value = object.cast<double>();
+    // JSON has no NaN or infinity; as text they reach the parsers, whose messages then name the
+    // entry ("constraints[0].points[0]: expected a number, got \"nan\"").
+    if (!std::isfinite(value)) return py::str(object).cast<std::string>();
+    return value;
+  }
+  if (py::isinstance<py::str>(object)) return object.cast<std::string>();
+  if (py::isinstance<py::dict>(object)) {
+    nlohmann::json json = nlohmann::json::object();
+    for (const auto& [key, value] : object.cast<py::dict>()) {
+      json[py::str(key).cast<std::string>()] = PythonToJson(py::reinterpret_borrow<py::object>(value));
+    }
+    return json;
+  }
+  if (py::isinstance<py::list>(object) || py::isinstance<py::tuple>(object)) {
+    nlohmann::json json = nlohmann::json::array();
+    for (const auto& item : object) json.push_back(PythonToJson(py::reinterpret_borrow<py::object>(item)));
+    return json;
+  }
+  // numpy arrays and scalars: their plain Python equivalents.
+  if (py::hasattr(object, "tolist")) return PythonToJson(object.attr("tolist")());
+  throw Error("python", fmt::format("cannot use a {} as JSON data (expected dict, list, str, number, bool or None)",
+                                    py::str(object.get_type().attr("__name__")).cast<std::string>()));
 }
 
 std::function<bool(const IterationReport&)> ProgressBridge::Callback() {

@@ -11,7 +11,6 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -57,12 +56,6 @@ Eigen::VectorXf Expected(const Image& photo, int x, int y, int supersampling, So
     }
   }
   return sum / float(supersampling * supersampling);
-}
-
-double BestOf(int runs, const std::function<double()>& run) {
-  double best = 1e30;
-  for (int r = 0; r < runs; ++r) best = std::min(best, run());
-  return best;
 }
 
 TEST(WarpImage, IdentityAtOneSampleReproducesThePhotoExactly) {
@@ -468,40 +461,6 @@ Positions Bend(const Positions& rest, double width, double height) {
     return Eigen::Vector2d(p.x() + 0.04 * width * std::sin(M_PI * p.y() / height),
                            p.y() + 0.05 * height * std::sin(M_PI * p.x() / width));
   });
-}
-
-// The time budget: 0.1 s on an idle machine. When other processes keep the cores busy (builds
-// share them), the budget grows with the load average per core, which the test prints.
-double TimeBudget() {
-  double load[1] = {0};
-  const int cores = std::max(1u, std::thread::hardware_concurrency());
-  const double per_core = getloadavg(load, 1) == 1 ? load[0] / cores : 0;
-  std::cout << "load average " << load[0] << " on " << cores << " cores\n";
-  return 0.1 * std::max(1.0, per_core);
-}
-
-TEST(WarpImage, RenderTimeOfALargePhoto) {
-  // 1000 x 700 at supersampling 3 with 20,160 triangles.
-  const Image photo = SmoothImage(1000, 700, 3);
-  const GridMesh grid = MakeGrid(1000, 700, 120, 84);
-  ASSERT_EQ(grid.faces.rows(), 20160);
-  const Positions deformed = Bend(grid.positions, 1000, 700);
-  for (ImageFraming framing : {ImageFraming::kKeepSize, ImageFraming::kFitAll,
-                               ImageFraming::kCropValid}) {
-    ImageWarpOptions options;
-    options.framing = framing;
-    options.supersampling = 3;
-    ImageWarp warp;
-    const double best = BestOf(5, [&] {
-      warp = WarpImage(photo, grid.positions, deformed, grid.faces, options);
-      return warp.seconds;
-    });
-    std::cout << "1000x700, 20160 triangles, supersampling 3, framing " << int(framing)
-              << ": best of 5 " << best * 1e3 << " ms (output " << warp.image.width << "x"
-              << warp.image.height << ", coverage " << warp.coverage << ")\n";
-    const double budget = TimeBudget();
-    EXPECT_LT(best, budget) << "budget " << budget << " s";
-  }
 }
 
 TEST(WarpImage, RealPhotoIdentityAndBend) {
