@@ -182,12 +182,13 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
       iteration_flops > 0 ? static_cast<int>(factorization_flops_ / iteration_flops) : 0;
   const bool skip = skip_steps_ > 0;
   if (skip) --skip_steps_;
+  // One CG gets at most half a factorization's work, and is tried only while the CG work since
+  // the last factorization leaves that much below one factorization's: a fresh preconditioner
+  // is then cheaper than slow CG.
+  const int half = std::max(1, per_factorization / 2);
   if (reuse_.enabled && have_factor_ && num_blocks >= reuse_.min_blocks && !skip &&
-      cg_iterations_ < per_factorization) {
-    // Give up once this CG has cost half a factorization, or the CG work since the last
-    // factorization would exceed one: a fresh preconditioner is then cheaper than slow CG.
-    const int budget = std::min({reuse_.max_iterations, std::max(1, per_factorization / 2),
-                                 per_factorization - cg_iterations_});
+      per_factorization - cg_iterations_ >= half) {
+    const int budget = std::min(reuse_.max_iterations, half);
     const auto cg_start = std::chrono::steady_clock::now();
     const bool solved = SolveByReuse(values, rhs, solution, budget, &result);
     const double cg_seconds =
