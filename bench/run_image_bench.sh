@@ -18,7 +18,7 @@ mkdir -p "$OUT"
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 echo "load average before the runs: $(cut -d' ' -f1-3 /proc/loadavg)"
-PYTHONPATH=$BUILD/python "$PYTHON" "$ROOT/bench/image_fisheye_setup.py" "$OUT" "${MAX_EDGE_PX:-12}"
+PYTHONPATH=$BUILD/python "$PYTHON" "$ROOT/scripts/make_fisheye_case.py" "$OUT" "${MAX_EDGE_PX:-20}"
 for run in $(seq 1 "$RUNS"); do
   /usr/bin/time -f "run $run whole process: %e s wall, %U s user, %M KB max RSS" \
     "$FORMWORK" image "$OUT/fisheye.png" -c "$OUT/fisheye.json" -o "$OUT/corrected.png" \

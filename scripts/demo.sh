@@ -3,7 +3,8 @@
 # One command from a fresh clone: install the Debian packages, build, and run the main job on
 # the default data (meshes from Debian's libcgal-demo): report on the bunny, list the plugins,
 # render the bunny to out/bunny00.png, and deform the fandisk (thesis Fig. 3.13: the normal
-# curvature along a section doubled) into out/fandisk_bend.off with its report and a render.
+# curvature along a section doubled) into out/fandisk_bend.off with its report and a render, and
+# straighten a fisheye photo (out/fisheye/corrected.png).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FORMWORK_BUILD_DIR:-$root/build}"
@@ -28,3 +29,11 @@ echo "== formwork deform $fandisk (resources/constraints/fandisk_bend.json)"
 xvfb-run -a -s '-screen 0 1280x800x24' "$build/bin/formwork-gui" "$out/fandisk_bend.off" \
   --screenshot "$out/fandisk_bend.png"
 echo "wrote $out/fandisk_bend.off, $out/fandisk_bend.json and $out/fandisk_bend.png"
+# Image deformation (thesis 3.5, Fig. 3.14): opencv-doc's building.jpg resampled through a known
+# equidistant fisheye lens, then straightened along the images of 20 straight lines.
+echo "== formwork image: fisheye correction of building.jpg (20 straightened lines)"
+PYTHONPATH="$build/python" /usr/bin/python3.11 "$root/scripts/make_fisheye_case.py" "$out/fisheye"
+"$build/bin/formwork" image "$out/fisheye/fisheye.png" --constraints "$out/fisheye/fisheye.json" \
+  --out "$out/fisheye/corrected.png" --report "$out/fisheye/report.json" \
+  --mesh "$out/fisheye/deformed.obj" --overwrite --quiet | head -2
+echo "wrote $out/fisheye/fisheye.png (input), corrected.png, report.json and deformed.obj"

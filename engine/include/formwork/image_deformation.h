@@ -64,15 +64,15 @@ struct ImageDeformationSetup {
   /// solver options; its `constraints` and `fixed` stay empty (built from `constraints` below
   /// once the mesh exists). Defaults for images: conformal 1, areal 0.1, position 0.001 (the
   /// weak pull towards the photo that removes the rigid motions when nothing is pinned), and
-  /// eps_F (2.47) 1e-6.
+  /// eps_F (2.47) 1e-5.
   DeformationSetup deformation = [] {
     DeformationSetup setup;
     setup.weights.conformal = 1.0;
     setup.weights.areal = 0.1;
     setup.weights.position = 0.001;
     // Sub-pixel accuracy is reached long before F settles to 1e-7 relative (F stays near the
-    // conformal minimum 2, so 1e-6 is about 2e-6 absolute).
-    setup.solver.function_tolerance = 1e-6;
+    // conformal minimum 2, so 1e-5 is about 2e-5 absolute).
+    setup.solver.function_tolerance = 1e-5;
     setup.planar = true;
     return setup;
   }();

@@ -2,7 +2,7 @@
 """Writes the fisheye benchmark case of image deformation into a folder: a 1000-pixel-wide
 photo (opencv-doc's building.jpg, upscaled, or a chessboard when it is missing) distorted by the
 equidistant lens of formwork.lens, and a constraints file straightening the fisheye images of a
-grid of 10 + 10 straight lines. usage: image_fisheye_setup.py OUT_DIR [MAX_EDGE_PX]"""
+grid of 10 + 10 straight lines. usage: make_fisheye_case.py OUT_DIR [MAX_EDGE_PX]"""
 import json
 import pathlib
 import sys
@@ -17,7 +17,7 @@ BUILDING = pathlib.Path("/usr/share/doc/opencv-doc/examples/data/building.jpg")
 
 def main():
     out = pathlib.Path(sys.argv[1])
-    max_edge = float(sys.argv[2]) if len(sys.argv) > 2 else 12.0
+    max_edge = float(sys.argv[2]) if len(sys.argv) > 2 else 20.0
     out.mkdir(parents=True, exist_ok=True)
     width = 1000
     if BUILDING.exists():
