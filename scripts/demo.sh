@@ -35,5 +35,5 @@ echo "== formwork image: fisheye correction of building.jpg (20 straightened lin
 PYTHONPATH="$build/python" /usr/bin/python3.11 "$root/scripts/make_fisheye_case.py" "$out/fisheye"
 "$build/bin/formwork" image "$out/fisheye/fisheye.png" --constraints "$out/fisheye/fisheye.json" \
   --out "$out/fisheye/corrected.png" --report "$out/fisheye/report.json" \
-  --mesh "$out/fisheye/deformed.obj" --overwrite --quiet | head -2
+  --mesh "$out/fisheye/deformed.obj" --overwrite --quiet | sed -n 1,2p
 echo "wrote $out/fisheye/fisheye.png (input), corrected.png, report.json and deformed.obj"

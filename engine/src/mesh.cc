@@ -11,9 +11,12 @@
 namespace formwork {
 
 namespace {
-// OpenMesh prints rejected faces to its own error stream; Formwork reports them itself.
+// OpenMesh prints rejected faces to its own error stream, and its writers chatter on its log
+// stream ("[OBJWriter] : write file"); Formwork reports problems itself and keeps its output
+// clean.
 const bool kOpenMeshErrorsSilenced = [] {
   omerr().disable();
+  omlog().disable();
   return true;
 }();
 }  // namespace
