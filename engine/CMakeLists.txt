@@ -15,6 +15,16 @@ target_include_directories(formwork_engine PUBLIC
 # with "undefined symbol: _ZTIN5ceres12CostFunctionE"). Link the shared libceres.so.3 of the
 # same Debian build instead: one copy of Ceres in the process, visible to everyone.
 find_library(FORMWORK_CERES_SHARED_LIBRARY NAMES libceres.so.3 ceres REQUIRED)
+# Debian's libceres.so.3 also depends on ATLAS's libf77blas.so.3, whose dgemm_/dsyrk_/dtrsm_
+# then win the symbol lookup over OpenBLAS's, and CHOLMOD's supernodal factorization runs in
+# serial ATLAS. OpenBLAS as the engine's first dependency comes earlier in the breadth-first
+# lookup order of every program that links the engine, so its BLAS is the one used. Kept even
+# though the engine calls no BLAS itself (--no-as-needed).
+find_library(FORMWORK_OPENBLAS_LIBRARY NAMES libopenblas.so.0 openblas)
+if(FORMWORK_OPENBLAS_LIBRARY)
+  target_link_libraries(formwork_engine PUBLIC
+    "-Wl,--push-state,--no-as-needed" ${FORMWORK_OPENBLAS_LIBRARY} "-Wl,--pop-state")
+endif()
 target_link_libraries(formwork_engine
   PUBLIC Eigen3::Eigen OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json
          formwork_ceres_headers ${FORMWORK_CERES_SHARED_LIBRARY} spdlog::spdlog fmt::fmt
