@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
-#include <unordered_set>
 
 #include <fmt/format.h>
 
@@ -66,15 +65,14 @@ class ProblemBuilder {
     term->context.vertex_weights = vertex_weights_;
     term->context.selection = selection;
     term->context.cache = use_cache_ ? cache_.get() : nullptr;
-    std::vector<ceres::ResidualBlockId> before;
-    problem_.GetResidualBlocks(&before);
-    const std::unordered_set<ceres::ResidualBlockId> old(before.begin(), before.end());
+    // Ceres lists residual blocks in the order they were added (nothing is ever removed here),
+    // so this term's blocks are the tail after the call. (A set difference over all blocks per
+    // term cost 0.3 s on an image with 20 straight lines and 170k residual blocks.)
+    const size_t before = static_cast<size_t>(problem_.NumResidualBlocks());
     term->block->AddResiduals(term->context, &problem_);
-    std::vector<ceres::ResidualBlockId> after;
-    problem_.GetResidualBlocks(&after);
-    for (ceres::ResidualBlockId id : after) {
-      if (old.count(id) == 0) term->residual_blocks.push_back(id);
-    }
+    std::vector<ceres::ResidualBlockId> all;
+    problem_.GetResidualBlocks(&all);
+    term->residual_blocks.assign(all.begin() + static_cast<std::ptrdiff_t>(before), all.end());
     terms_.push_back(std::move(term));
     return *terms_.back();
   }
