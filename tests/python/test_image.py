@@ -304,3 +304,31 @@ def test_cli_runs_the_issue_example_and_refuses_bad_files(tmp_path):
     run = subprocess.run([cli, "image", str(photo), "-c", str(example), "-o", str(out)], capture_output=True, text=True)
     assert run.returncode == 1 and "refusing to overwrite" in run.stderr
     assert out.read_bytes() == before
+
+
+@pytest.mark.parametrize("framing", ["keep_size", "fit_all", "crop"])
+def test_output_framing(framing):
+    photo = photo_gradient(300, 200)
+    constraints = {
+        "mesh": {"max_edge_px": 15},
+        "constraints": [{"type": "area", "polygon": [[100, 50], [200, 50], [200, 150], [100, 150]], "factor": 2.0}],
+        "output": {"framing": framing},
+    }
+    result = formwork.deform_image(photo, constraints)
+    out = result.report["output"]
+    deformed = result.deformed_mesh.vertices[:, :2]
+    placed = out["scale"] * deformed + np.array(out["offset"])
+    print(framing, out, "deformed extent", deformed.min(axis=0), deformed.max(axis=0))
+    assert result.image.shape[:2] == (out["height"], out["width"])
+    if framing == "keep_size":
+        assert (out["width"], out["height"]) == (300, 200)
+        assert out["scale"] == 1.0 and out["offset"] == [0.0, 0.0]
+    if framing == "fit_all":
+        # The whole deformed photo is inside the frame (to a pixel) and touches two sides.
+        assert placed.min() >= -1e-6 and placed[:, 0].max() <= out["width"] + 1e-6
+        assert placed[:, 1].max() <= out["height"] + 1e-6
+    if framing == "crop":
+        # No gaps: every output pixel shows the photo, so there is no alpha channel.
+        assert out["coverage"] == 1.0
+        assert result.image.shape[2] == 3
+        assert np.all(np.isfinite(result.source_x))
