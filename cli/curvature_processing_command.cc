@@ -4,12 +4,12 @@
 #include "curvature_processing_command.h"
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "report_file.h"
 #include "formwork/curvature_processing.h"
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
@@ -69,12 +69,7 @@ int RunCurvatureProcessing(const CurvatureProcessingCliOptions& options, const s
   report["mesh"] = mesh_path;
   report["filters"] = options.filters;
   report["out"] = options.out;
-  if (!options.report.empty()) {
-    std::ofstream stream(options.report);
-    if (!stream) throw Error(options.report, "cannot write the report");
-    stream << report.dump(2) << "\n";
-    if (!stream) throw Error(options.report, "writing the report failed");
-  }
+  if (!options.report.empty()) WriteReportFile(options.report, report);
   if (json) {
     std::cout << report.dump(2) << "\n";
   } else {

@@ -2,42 +2,19 @@
 // `formwork deform MESH --constraints FILE.json --out OUT [--report REPORT.json] [--json]`:
 // constraint-based deformation (thesis 3.3, 3.4) with per-iteration progress on stderr.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "report_file.h"
 #include "formwork/deformation.h"
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
 #include "formwork/plugin_loader.h"
 
 namespace formwork::cli {
-
-namespace {
-
-// Writes text to a temporary file next to `path` and renames it into place.
-void WriteTextAtomically(const std::string& path, const std::string& text, bool overwrite) {
-  namespace fs = std::filesystem;
-  if (fs::exists(path) && !overwrite) {
-    throw Error(path, "the file exists; refusing to overwrite it (pass --overwrite)");
-  }
-  const fs::path target(path);
-  const fs::path temporary = target.parent_path() / ("." + target.filename().string() + ".tmp");
-  {
-    std::ofstream stream(temporary);
-    if (!stream) throw Error(path, "cannot write the file");
-    stream << text;
-    if (!stream) throw Error(path, "writing failed");
-  }
-  std::error_code error;
-  fs::rename(temporary, target, error);
-  if (error) throw Error(path, "cannot move the written file into place: " + error.message());
-}
-
-}  // namespace
 
 Runner AddDeformCommand(CLI::App& app) {
   struct Options {
@@ -86,7 +63,7 @@ Runner AddDeformCommand(CLI::App& app) {
     WriteMesh(deformed, options->out, write_options);
     for (const std::string& warning : result.warnings) std::cerr << "formwork deform: warning: " << warning << "\n";
     const nlohmann::json report = result.ToJson();
-    if (!options->report.empty()) WriteTextAtomically(options->report, report.dump(2) + "\n", options->overwrite);
+    if (!options->report.empty()) WriteReportFile(options->report, report);
     if (options->json) {
       std::cout << report.dump(2) << "\n";
     } else {

@@ -3,14 +3,13 @@
 // [--mesh DEFORMED.obj] [--rest-mesh REST.obj] [--displacement MAP.pfm]`: image deformation
 // (thesis 3.5) with per-iteration progress on stderr.
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.h"
-#include "formwork/atomic_file.h"
+#include "report_file.h"
 #include "formwork/error.h"
 #include "formwork/image_deformation.h"
 #include "formwork/mesh_io.h"
@@ -79,14 +78,7 @@ Runner AddImageCommand(CLI::App& app) {
       std::cerr << "formwork image: warning: " << warning << "\n";
     }
     const nlohmann::json report = result.ToJson();
-    if (!options->report.empty()) {
-      const std::string text = report.dump(2) + "\n";
-      WriteFileAtomically(options->report, [&](const std::string& temporary) {
-        std::ofstream stream(temporary);
-        stream << text;
-        if (!stream) throw Error(options->report, "writing failed");
-      });
-    }
+    if (!options->report.empty()) WriteReportFile(options->report, report);
     if (options->json) {
       std::cout << report.dump(2) << "\n";
     } else {
