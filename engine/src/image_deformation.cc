@@ -215,6 +215,13 @@ ImageDeformationResult DeformImage(const Image& photo, const ImageDeformationSet
                                                            : std::vector<int>{};
     DeformationConstraint d;
     d.weight = c.weight;
+    if ((c.type == "straight" || c.type == "path_curvature") && chain.size() < 3) {
+      // The polyline became a single mesh edge: it is straight whatever happens, and it has no
+      // interior point where a curvature could be prescribed.
+      if (c.type == "straight") continue;
+      throw Error(c.label, "the polyline is a single mesh edge, so it has no interior point to give a curvature; "
+                           "make it longer or lower mesh.curve_edge_px");
+    }
     if (c.type == "straight" || c.type == "path_curvature") {
       d.type = "path_curvature";
       d.path = PathThrough(mesh, chain);

@@ -264,6 +264,9 @@ def test_equilateral_targets_make_the_mesh_more_uniform():
     ({"type": "length", "polyline": [[10, 10], [50, 10]], "factor": -1}, "constraints[0].factor: must be positive"),
     ({"type": "bend", "polyline": [[10, 10], [50, 10]]}, "constraints[0].type: unknown constraint type 'bend'"),
     ({"type": "pin", "points": [[float("nan"), 3]]}, 'constraints[0].points[0][0]: expected a number, got "nan"'),
+    ({"type": "path_curvature", "polyline": [[10, 10], [14, 10]], "target": 0.1},
+     "constraints[0] (path_curvature): the polyline is a single mesh edge"),
+    ({"type": "pin", "points": [[200, 150]], "to": [[380, 150]]}, "constraints[0] (pin): moving the pinned point there folds"),
 ])
 def test_bad_constraints_give_one_line_errors(constraint, message):
     with pytest.raises(formwork.Error) as error:
@@ -332,3 +335,9 @@ def test_output_framing(framing):
         assert out["coverage"] == 1.0
         assert result.image.shape[2] == 3
         assert np.all(np.isfinite(result.source_x))
+
+
+def test_a_straight_line_on_a_single_mesh_edge_is_already_straight():
+    result = formwork.deform_image(photo_gradient(), {"constraints": [{"type": "straight", "polyline": [[10, 10], [14, 10]]}]})
+    entry = result.report["constraints"][0]
+    assert entry["rms_deviation_px"] == 0.0 and entry["max_deviation_px"] == 0.0
