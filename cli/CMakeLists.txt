@@ -2,7 +2,7 @@
 # The `formwork` command-line tool: one file per subcommand.
 add_executable(formwork main.cc info_command.cc plugins_command.cc deform_command.cc
                         curvature_command.cc curvature_processing_command.cc image_command.cc
-                        report_file.cc)
+                        output_files.cc)
 target_link_libraries(formwork PRIVATE formwork_engine CLI11::CLI11)
 # `curvature --render/--histogram` use the VTK plots when they are built (with the GUI).
 if(TARGET formwork_render)

@@ -3,13 +3,12 @@
 // domain shape processing (thesis 3.6) with per-iteration progress on stderr.
 #include "curvature_processing_command.h"
 
-#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "commands.h"
-#include "report_file.h"
+#include "output_files.h"
 #include "formwork/curvature_processing.h"
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
@@ -36,31 +35,13 @@ void CheckCurvatureProcessingOutputs(const CurvatureProcessingCliOptions& option
     return;
   }
   if (options.out.empty()) throw Error("--filters", "needs --out for the reconstructed mesh");
-  namespace fs = std::filesystem;
-  std::error_code error;
-  const std::pair<const char*, const std::string*> outputs[] = {{"--out", &options.out},
-                                                                {"--report", &options.report}};
-  for (const auto& [option, path] : outputs) {
-    if (path->empty()) continue;
-    if (fs::exists(*path, error) && fs::equivalent(*path, mesh_path, error)) {
-      throw Error(std::string(option) + " " + *path, "is the input mesh; refusing to overwrite the input");
-    }
-    if (fs::exists(*path, error) && !overwrite) {
-      throw Error(std::string(option) + " " + *path, "the file exists; refusing to overwrite it (pass --overwrite)");
-    }
-  }
+  CheckOutputs({{"--out", options.out}, {"--report", options.report}}, {{"mesh", mesh_path}}, overwrite);
 }
 
 int RunCurvatureProcessing(const CurvatureProcessingCliOptions& options, const std::string& mesh_path,
                            const Mesh& mesh, bool json, bool overwrite) {
   CurvatureProcessingSpec spec = ReadCurvatureProcessingSpec(options.filters, mesh);
-  if (!options.quiet) {
-    spec.solver.callback = [](const IterationReport& r) {
-      std::cerr << fmt::format("iteration {:3d}  F {:.6e}  max|J^T f| {:.3e}  step {:.4g}\n", r.iteration,
-                               r.cost, r.max_gradient, r.step_size);
-      return true;
-    };
-  }
+  if (!options.quiet) spec.solver.callback = ProgressPrinter();
   const CurvatureProcessingResult result = ProcessCurvature(mesh, spec, GlobalPluginRegistry());
   MeshWriteOptions write_options;
   write_options.allow_overwrite = overwrite;

@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: MIT
 // `formwork deform MESH --constraints FILE.json --out OUT [--report REPORT.json] [--json]`:
 // constraint-based deformation (thesis 3.3, 3.4) with per-iteration progress on stderr.
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.h"
-#include "report_file.h"
+#include "output_files.h"
 #include "formwork/deformation.h"
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
@@ -33,28 +32,11 @@ Runner AddDeformCommand(CLI::App& app) {
   command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress on stderr");
   command->add_flag("--overwrite", options->overwrite, "Replace existing output files");
   return [options]() {
-    namespace fs = std::filesystem;
-    std::error_code error;
-    for (const std::string* output : {&options->out, &options->report}) {
-      if (output->empty()) continue;
-      if (fs::exists(*output, error) && fs::equivalent(*output, options->mesh, error)) {
-        throw Error(*output, "is the input mesh; refusing to overwrite the input");
-      }
-      if (fs::exists(*output, error) && !options->overwrite) {
-        throw Error(*output, "the file exists; refusing to overwrite it (pass --overwrite)");
-      }
-    }
+    CheckOutputs({{"--out", options->out}, {"--report", options->report}}, {{"mesh", options->mesh}},
+                 options->overwrite);
     const Mesh mesh = ReadMesh(options->mesh);
     DeformationSetup setup = ReadDeformationSetup(options->constraints, mesh);
-    if (!options->quiet) {
-      setup.solver.callback = [](const IterationReport& r) {
-        std::cerr << fmt::format("iteration {:3d}  F {:.6e}  max|J^T f| {:.3e}  step {:.4g}  "
-                                 "evaluate {:.3f}s  factor {:.3f}s\n",
-                                 r.iteration, r.cost, r.max_gradient, r.step_size, r.evaluate_seconds,
-                                 r.factor_seconds);
-        return true;
-      };
-    }
+    if (!options->quiet) setup.solver.callback = ProgressPrinter();
     const DeformationResult result = Deform(mesh, setup, GlobalPluginRegistry());
     Mesh deformed = mesh;
     deformed.SetPositions(result.positions);

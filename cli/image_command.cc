@@ -2,14 +2,13 @@
 // `formwork image PHOTO --constraints FILE.json --out OUT.png [--report REPORT.json] [--json]
 // [--mesh DEFORMED.obj] [--rest-mesh REST.obj] [--displacement MAP.pfm]`: image deformation
 // (thesis 3.5) with per-iteration progress on stderr.
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.h"
-#include "report_file.h"
+#include "output_files.h"
 #include "formwork/error.h"
 #include "formwork/image_deformation.h"
 #include "formwork/mesh_io.h"
@@ -38,31 +37,15 @@ Runner AddImageCommand(CLI::App& app) {
   command->add_flag("--quiet,-q", options->quiet, "No per-iteration progress on stderr");
   command->add_flag("--overwrite", options->overwrite, "Replace existing output files");
   return [options]() {
-    namespace fs = std::filesystem;
-    std::error_code error;
-    for (const std::string* output :
-         {&options->out, &options->report, &options->mesh, &options->rest_mesh, &options->displacement}) {
-      if (output->empty()) continue;
-      for (const std::string* input : {&options->photo, &options->constraints}) {
-        if (fs::exists(*output, error) && fs::equivalent(*output, *input, error)) {
-          throw Error(*output, "is an input file; refusing to overwrite it");
-        }
-      }
-      if (fs::exists(*output, error) && !options->overwrite) {
-        throw Error(*output, "the file exists; refusing to overwrite it (pass --overwrite)");
-      }
-    }
+    CheckOutputs({{"--out", options->out},
+                  {"--report", options->report},
+                  {"--mesh", options->mesh},
+                  {"--rest-mesh", options->rest_mesh},
+                  {"--displacement", options->displacement}},
+                 {{"photo", options->photo}, {"constraints file", options->constraints}}, options->overwrite);
     const Image photo = ReadImage(options->photo);
     ImageDeformationSetup setup = ReadImageDeformationSetup(options->constraints, photo.width, photo.height);
-    if (!options->quiet) {
-      setup.deformation.solver.callback = [](const IterationReport& r) {
-        std::cerr << fmt::format("iteration {:3d}  F {:.6e}  max|J^T f| {:.3e}  step {:.4g}  "
-                                 "evaluate {:.3f}s  factor {:.3f}s\n",
-                                 r.iteration, r.cost, r.max_gradient, r.step_size, r.evaluate_seconds,
-                                 r.factor_seconds);
-        return true;
-      };
-    }
+    if (!options->quiet) setup.deformation.solver.callback = ProgressPrinter();
     const ImageDeformationResult result = DeformImage(photo, setup, GlobalPluginRegistry());
     WriteImage(result.warp.image, options->out);
     MeshWriteOptions write_options;

@@ -69,14 +69,7 @@ void ParseWeights(const Entry& entry, const Mesh& mesh, DeformationWeights& weig
   if (entry.Has("areal")) weights.areal = entry.Child("areal").NonNegativeNumber();
   if (entry.Has("curvature")) weights.curvature = entry.Child("curvature").NonNegativeNumber();
   if (entry.Has("position")) weights.position = entry.Child("position").NonNegativeNumber();
-  if (entry.Has("conformal_form")) {
-    const Entry form = entry.Child("conformal_form");
-    weights.conformal_form = form.String();
-    if (weights.conformal_form != "incircle" && weights.conformal_form != "cotangent" &&
-        weights.conformal_form != "angle") {
-      form.Fail(fmt::format("unknown form '{}' (expected incircle, cotangent or angle)", weights.conformal_form));
-    }
-  }
+  if (entry.Has("conformal_form")) weights.conformal_form = json_entry::ConformalForm(entry.Child("conformal_form"));
   if (entry.Has("per_vertex")) {
     const Entry list = entry.Child("per_vertex");
     if (!list.value().is_array() || static_cast<int>(list.value().size()) != mesh.num_vertices()) {

@@ -177,14 +177,7 @@ void ParseWeights(const Entry& entry, DeformationWeights& weights) {
   if (entry.Has("conformal")) weights.conformal = entry.Child("conformal").NonNegativeNumber();
   if (entry.Has("areal")) weights.areal = entry.Child("areal").NonNegativeNumber();
   if (entry.Has("position")) weights.position = entry.Child("position").NonNegativeNumber();
-  if (entry.Has("conformal_form")) {
-    const Entry form = entry.Child("conformal_form");
-    weights.conformal_form = form.String();
-    if (weights.conformal_form != "incircle" && weights.conformal_form != "cotangent" &&
-        weights.conformal_form != "angle") {
-      form.Fail(fmt::format("unknown form '{}' (expected incircle, cotangent or angle)", weights.conformal_form));
-    }
-  }
+  if (entry.Has("conformal_form")) weights.conformal_form = json_entry::ConformalForm(entry.Child("conformal_form"));
 }
 
 void ParseSalience(const Entry& entry, const std::string& source, ImageSalience& salience) {

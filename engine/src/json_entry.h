@@ -181,6 +181,15 @@ inline std::vector<int> ParseVertexSelector(const Entry& entry, const Mesh& mesh
   return e.Select([&] { return SelectVertices(mesh, e.Integers()); });
 }
 
+/// The `conformal_form` of a weights object: "incircle" (3.21), "cotangent" (3.9) or "angle" (3.11).
+inline std::string ConformalForm(const Entry& form) {
+  const std::string name = form.String();
+  if (name != "incircle" && name != "cotangent" && name != "angle") {
+    form.Fail(fmt::format("unknown form '{}' (expected incircle, cotangent or angle)", name));
+  }
+  return name;
+}
+
 /// Reads the `solver` object of a constraints file (docs/constraints.md) into setup.solver and
 /// setup.reinitializations. Shared by constraints files and image constraints files. Defined in
 /// deformation_setup.cc.
