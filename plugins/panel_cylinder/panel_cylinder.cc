@@ -22,6 +22,7 @@
 
 #include "formwork/error.h"
 #include "formwork/panel_metric.h"
+#include "formwork/panel_fit_support.h"
 #include "formwork/panel_type.h"
 #include "formwork/plugin_api.h"
 
@@ -82,27 +83,9 @@ class CylinderPanel final : public PanelType {
 
   PanelFit Fit(const Points& points) const override {
     const Eigen::Index n = points.rows();
-    if (n < 10) {
-      throw Error(kId, "needs at least 10 points to fit a cylinder, got " + std::to_string(n));
-    }
-    if (!points.allFinite()) throw Error(kId, "points contain a non-finite coordinate");
-
-    // PCA, as panel.plane: rejects coincident and collinear points and gives the mean normal.
-    const Eigen::RowVector3d centroid = points.colwise().mean();
-    const Points centered = points.rowwise() - centroid;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(centered.transpose() * centered /
-                                                          static_cast<double>(n));
-    if (solver.info() != Eigen::Success) throw Error(kId, "eigen decomposition failed");
-    const Eigen::Vector3d spread = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-    const double magnitude = points.cwiseAbs().maxCoeff();
-    const double noise = 64.0 * std::numeric_limits<double>::epsilon() * magnitude;
-    if (spread[2] <= noise) {
-      throw Error(kId, "all " + std::to_string(n) + " points coincide; a cylinder needs points spanning an area");
-    }
-    if (spread[1] <= noise + 1e-10 * spread[2]) {
-      throw Error(kId, "all " + std::to_string(n) + " points are collinear; a cylinder needs points spanning an area");
-    }
-    const Eigen::Vector3d pca_normal = solver.eigenvectors().col(0);
+    const PanelFitStart start = StartPanelFit(points, kId, "a cylinder", 10);
+    const Eigen::Vector3d& spread = start.spread;
+    const Eigen::Vector3d pca_normal = start.normal;
 
     // Initial frame: principal frame of the segment's cubic, z towards the centre of curvature
     // of the more curved direction (refit with the other normal side if needed).

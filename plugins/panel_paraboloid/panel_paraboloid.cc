@@ -28,6 +28,7 @@
 
 #include "formwork/error.h"
 #include "formwork/panel_metric.h"
+#include "formwork/panel_fit_support.h"
 #include "formwork/panel_type.h"
 #include "formwork/plugin_api.h"
 
@@ -156,26 +157,8 @@ class ParaboloidPanel final : public PanelType {
 
   PanelFit Fit(const Points& points) const override {
     const Eigen::Index n = points.rows();
-    if (n < 10) {
-      throw Error(kId, "needs at least 10 points to fit a paraboloid, got " + std::to_string(n));
-    }
-    if (!points.allFinite()) throw Error(kId, "points contain a non-finite coordinate");
-
-    const Eigen::RowVector3d centroid = points.colwise().mean();
-    const Points centered = points.rowwise() - centroid;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(centered.transpose() * centered /
-                                                          static_cast<double>(n));
-    if (solver.info() != Eigen::Success) throw Error(kId, "eigen decomposition failed");
-    const Eigen::Vector3d spread = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-    const double magnitude = points.cwiseAbs().maxCoeff();
-    const double noise = 64.0 * std::numeric_limits<double>::epsilon() * magnitude;
-    if (spread[2] <= noise) {
-      throw Error(kId, "all " + std::to_string(n) + " points coincide; a paraboloid needs points spanning an area");
-    }
-    if (spread[1] <= noise + 1e-10 * spread[2]) {
-      throw Error(kId, "all " + std::to_string(n) + " points are collinear; a paraboloid needs points spanning an area");
-    }
-    const Points normals = solver.eigenvectors().col(0).transpose().replicate(n, 1);
+    const PanelFitStart start = StartPanelFit(points, kId, "a paraboloid", 10);
+    const Points normals = start.normal.transpose().replicate(n, 1);
     const SegmentCubic segment = FitSegmentCubic(points, normals);
     double shape[2] = {segment.cubic.a, segment.cubic.b};
     Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();

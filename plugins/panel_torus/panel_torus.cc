@@ -31,6 +31,7 @@
 
 #include "formwork/error.h"
 #include "formwork/panel_metric.h"
+#include "formwork/panel_fit_support.h"
 #include "formwork/panel_type.h"
 #include "formwork/plugin_api.h"
 
@@ -111,23 +112,9 @@ class TorusPanel final : public PanelType {
 
   PanelFit Fit(const Points& points) const override {
     const Eigen::Index n = points.rows();
-    if (n < 10) throw Error(kId, "needs at least 10 points to fit a torus, got " + std::to_string(n));
-    if (!points.allFinite()) throw Error(kId, "points contain a non-finite coordinate");
-    const Eigen::RowVector3d centroid = points.colwise().mean();
-    const Points centered = points.rowwise() - centroid;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(centered.transpose() * centered /
-                                                          static_cast<double>(n));
-    if (solver.info() != Eigen::Success) throw Error(kId, "eigen decomposition failed");
-    const Eigen::Vector3d spread = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-    const double magnitude = points.cwiseAbs().maxCoeff();
-    const double noise = 64.0 * std::numeric_limits<double>::epsilon() * magnitude;
-    if (spread[2] <= noise) {
-      throw Error(kId, "all " + std::to_string(n) + " points coincide; a torus needs points spanning an area");
-    }
-    if (spread[1] <= noise + 1e-10 * spread[2]) {
-      throw Error(kId, "all " + std::to_string(n) + " points are collinear; a torus needs points spanning an area");
-    }
-    Points normals = solver.eigenvectors().col(0).transpose().replicate(n, 1);
+    const PanelFitStart start = StartPanelFit(points, kId, "a torus", 10);
+    const Eigen::Vector3d& spread = start.spread;
+    Points normals = start.normal.transpose().replicate(n, 1);
     SegmentCubic segment = FitSegmentCubic(points, normals);
     if (std::abs(segment.cubic.b) > std::abs(segment.cubic.a)) {
       normals = -normals;
