@@ -30,6 +30,11 @@ target_link_libraries(formwork_engine
          formwork_ceres_headers ${FORMWORK_CERES_SHARED_LIBRARY} spdlog::spdlog fmt::fmt
   PRIVATE formwork_cholmod formwork_flann TBB::tbb PkgConfig::STB CGAL::CGAL ${CMAKE_DL_LIBS})
 target_compile_definitions(formwork_engine PUBLIC _USE_MATH_DEFINES)
+# Shipped data files (resources/cost_sets, read by paneling_design.cc): found through
+# FORMWORK_RESOURCE_DIR, then <engine library>/../share/formwork (installed), then the source
+# tree (build tree). Set on the one source file, so changing it recompiles only that file.
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/paneling_design.cc APPEND PROPERTY
+  COMPILE_DEFINITIONS FORMWORK_SOURCE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 target_compile_options(formwork_engine PRIVATE -Wall -Wextra)
 set_target_properties(formwork_engine PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -38,3 +43,4 @@ set_target_properties(formwork_engine PROPERTIES
 install(TARGETS formwork_engine LIBRARY DESTINATION lib)
 install(DIRECTORY include/formwork DESTINATION include FILES_MATCHING PATTERN "*.h")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/formwork/version.h DESTINATION include/formwork)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/cost_sets DESTINATION share/formwork)
