@@ -1,11 +1,13 @@
 # SPDX-License-Identifier: MIT
 # formwork_render: offscreen VTK plots of per-vertex fields (colour-mapped render with a legend,
-# log-scale histogram) for the CLI. No Qt; built with the GUI because it needs the same VTK.
+# log-scale histogram) and of panelings (panels by type, mold reuse histogram) for the CLI. No Qt;
+# built with the GUI because it needs the same VTK.
 # Listing the components keeps VTK's config from searching for MPI, HDF5, Java and its Python.
 # GLOBAL: gui/ finds VTK again for its own components; with the targets already global, VTK's
 # config sees them defined and does not create them twice.
 find_package(VTK 9.1 REQUIRED GLOBAL COMPONENTS
   CommonCore               # vtkDoubleArray, vtkStringArray
+  CommonColor              # vtkColorSeries (the type colours of stacked bars)
   CommonDataModel          # vtkPolyData, vtkCellArray, vtkTable
   ChartsCore               # vtkChartXY, vtkPlotBar, vtkAxis
   RenderingContext2D       # vtkContextActor, vtkContextScene
@@ -17,7 +19,7 @@ find_package(VTK 9.1 REQUIRED GLOBAL COMPONENTS
   IOImage)                 # vtkPNGWriter
 find_package(X11 REQUIRED)  # the display check before VTK opens a window
 
-add_library(formwork_render STATIC src/curvature_plots.cc src/display.cc)
+add_library(formwork_render STATIC src/curvature_plots.cc src/paneling_plots.cc src/display.cc)
 target_include_directories(formwork_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(formwork_render PUBLIC formwork_engine PRIVATE ${VTK_LIBRARIES} X11::X11)
 target_compile_options(formwork_render PRIVATE -Wall -Wextra)
