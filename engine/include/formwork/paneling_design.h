@@ -4,6 +4,7 @@
 // types allowed, the cost set and the weights of eq. 4.7. Schema: docs/paneling.md.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -47,10 +48,13 @@ struct PanelCostSet {
   double PanelCostOf(const std::string& type, double area) const;
 };
 
-/// The shipped cost sets: resources/cost_sets/<name>.json. Throws formwork::Error listing the
-/// known names if there is none of that name.
+/// The shipped cost sets: resources/cost_sets/<name>.json, looked up in
+/// $FORMWORK_RESOURCE_DIR/cost_sets when that is set (only there), else in
+/// <engine library folder>/../share/formwork/cost_sets (installed), else in the source tree's
+/// resources/cost_sets (build tree). Throws formwork::Error listing the known names if there
+/// is none of that name.
 PanelCostSet ShippedCostSet(const std::string& name);
-/// Names of the shipped cost sets, sorted.
+/// Names of the shipped cost sets, sorted (empty if no cost set folder is found).
 std::vector<std::string> ShippedCostSetNames();
 
 /// Weights alpha of eq. 4.7. kink < 0 means "derive": alpha_kink = (epsilon/delta)^2 alpha_div
@@ -97,7 +101,8 @@ struct PanelingDesign {
 /// unreadable meshes. Panel type ids are checked against a registry by the caller (RunPaneling).
 PanelingDesign ReadPanelingDesign(const std::string& path);
 
-/// The same from a parsed JSON text; `path` names it in messages and anchors relative paths.
+/// The same from a JSON text; `path` names it in messages and anchors relative paths (its
+/// folder; the working directory if `path` has none).
 PanelingDesign PanelingDesignFromJsonText(const std::string& json_text, const std::string& path);
 
 }  // namespace formwork
