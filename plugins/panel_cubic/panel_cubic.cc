@@ -76,9 +76,12 @@ Eigen::Vector2d FootPoint(const PanelCubic& P, const Eigen::Vector3d& p, Eigen::
     bool accepted = false;
     for (int attempt = 0; attempt < 60 && !accepted; ++attempt) {
       const Eigen::Matrix2d damped = hessian + lambda * Eigen::Matrix2d::Identity();
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(damped);
-      if (eigen.eigenvalues().minCoeff() <= 1e-12 * (1.0 + hessian.norm())) {
-        lambda = std::max(2.0 * lambda, 1e-3 + 2.0 * std::abs(eigen.eigenvalues().minCoeff()));
+      // Smallest eigenvalue of the symmetric 2x2 matrix in closed form.
+      const double half_trace = 0.5 * (damped(0, 0) + damped(1, 1));
+      const double half_gap = 0.5 * (damped(0, 0) - damped(1, 1));
+      const double smallest = half_trace - std::sqrt(half_gap * half_gap + damped(0, 1) * damped(0, 1));
+      if (smallest <= 1e-12 * (1.0 + hessian.norm())) {
+        lambda = std::max(2.0 * lambda, 1e-3 + 2.0 * std::abs(smallest));
         continue;
       }
       const Eigen::Vector2d step = -damped.inverse() * gradient;
@@ -126,6 +129,20 @@ SurfacePoint CubicClosestPoint(const PanelCubic& P, const Eigen::Vector3d& p) {
   const Eigen::Vector2d starts[] = {{p.x(), p.y()}, {0.0, 0.0}, {p.x(), 0.0}, {0.0, p.y()}};
   Eigen::Vector2d best = FootPoint(P, p, starts[0]);
   double best_value = HalfSquaredDistance(P, p, best);
+  // Within half the smallest radius of curvature that the height field can have on the disc
+  // around the foot that holds p's other candidate feet (second derivatives bounded there), the
+  // foot point is the closest point and the other starts cannot improve it.
+  const double distance = std::sqrt(2.0 * best_value);
+  const double disc = best.norm() + 2.0 * distance;
+  const double curvature_bound = 2.0 * (std::abs(P.a) + std::abs(P.b)) +
+                                 6.0 * (std::abs(P.c) + std::abs(P.d) + std::abs(P.e) + std::abs(P.f)) * disc;
+  if (distance * curvature_bound < 0.5 && disc * curvature_bound < 1.0) {
+    const Jet j = Evaluate(P, best);
+    SurfacePoint result;
+    result.point = Eigen::Vector3d(best.x(), best.y(), j.z);
+    result.normal = Eigen::Vector3d(-j.zx, -j.zy, 1.0).normalized();
+    return result;
+  }
   for (int i = 1; i < 4; ++i) {
     const Eigen::Vector2d u = FootPoint(P, p, starts[i]);
     const double value = HalfSquaredDistance(P, p, u);
@@ -221,6 +238,11 @@ class CubicPanel final : public PanelType {
   }
 
   double mold_cost() const override { return mold_cost_; }
+
+  PanelCubic TaylorCubic(const Eigen::VectorXd& shape) const override {
+    if (shape.size() != 6 || !shape.allFinite()) throw Error(kId, "expects 6 finite shape parameters (a..f)");
+    return ToCubic(shape.data());
+  }
 
  private:
   double mold_cost_;

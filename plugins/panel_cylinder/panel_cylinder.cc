@@ -149,6 +149,15 @@ class CylinderPanel final : public PanelType {
 
   double mold_cost() const override { return mold_cost_; }
 
+  PanelCubic TaylorCubic(const Eigen::VectorXd& shape) const override {
+    CheckShape(shape);
+    return CylinderCubic(shape[0]);
+  }
+  bool uses_centering() const override { return false; }
+  bool IsValidShape(const Eigen::VectorXd& shape) const override {
+    return shape.size() == 1 && std::isfinite(shape[0]) && shape[0] > 0;
+  }
+
  private:
   static void CheckShape(const Eigen::VectorXd& shape) {
     if (shape.size() != 1) {

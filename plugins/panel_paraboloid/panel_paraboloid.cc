@@ -62,9 +62,12 @@ Eigen::Vector2d FootPoint(double a, double b, const Eigen::Vector3d& p, Eigen::V
     bool accepted = false;
     for (int attempt = 0; attempt < 60 && !accepted; ++attempt) {
       const Eigen::Matrix2d damped = hessian + lambda * Eigen::Matrix2d::Identity();
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(damped);
-      if (eigen.eigenvalues().minCoeff() <= 1e-12 * (1.0 + hessian.norm())) {
-        lambda = std::max(2.0 * lambda, 1e-3 + 2.0 * std::abs(eigen.eigenvalues().minCoeff()));
+      // Smallest eigenvalue of the symmetric 2x2 matrix in closed form.
+      const double half_trace = 0.5 * (damped(0, 0) + damped(1, 1));
+      const double half_gap = 0.5 * (damped(0, 0) - damped(1, 1));
+      const double smallest = half_trace - std::sqrt(half_gap * half_gap + damped(0, 1) * damped(0, 1));
+      if (smallest <= 1e-12 * (1.0 + hessian.norm())) {
+        lambda = std::max(2.0 * lambda, 1e-3 + 2.0 * std::abs(smallest));
         continue;
       }
       const Eigen::Vector2d step = -damped.inverse() * gradient;
@@ -110,6 +113,15 @@ SurfacePoint ParaboloidClosestPoint(double a, double b, const Eigen::Vector3d& p
   const Eigen::Vector2d starts[] = {{p.x(), p.y()}, {0.0, 0.0}, {p.x(), 0.0}, {0.0, p.y()}};
   Eigen::Vector2d best = FootPoint(a, b, p, starts[0]);
   double best_value = HalfSquaredDistance(a, b, p, best);
+  // A foot point closer than the reach (the smallest radius of curvature, 1 / (2 max(|a|,
+  // |b|)), at the vertex) is the unique closest point: the other starts cannot find a better one.
+  const double curvature = 2.0 * std::max(std::abs(a), std::abs(b));
+  if (2.0 * best_value * curvature * curvature < 0.25) {
+    SurfacePoint result;
+    result.point = Surface(a, b, best);
+    result.normal = Eigen::Vector3d(-2.0 * a * best.x(), -2.0 * b * best.y(), 1.0).normalized();
+    return result;
+  }
   for (int i = 1; i < 4; ++i) {
     const Eigen::Vector2d u = FootPoint(a, b, p, starts[i]);
     const double value = HalfSquaredDistance(a, b, p, u);
@@ -222,6 +234,11 @@ class ParaboloidPanel final : public PanelType {
   }
 
   double mold_cost() const override { return mold_cost_; }
+
+  PanelCubic TaylorCubic(const Eigen::VectorXd& shape) const override {
+    if (shape.size() != 2 || !shape.allFinite()) throw Error(kId, "expects 2 finite shape parameters (a, b)");
+    return ParaboloidCubic(shape[0], shape[1]);
+  }
 
  private:
   double mold_cost_;

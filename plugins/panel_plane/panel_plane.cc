@@ -9,6 +9,7 @@
 #include <string>
 
 #include "formwork/error.h"
+#include "formwork/panel_metric.h"
 #include "formwork/panel_type.h"
 #include "formwork/plugin_api.h"
 
@@ -84,6 +85,12 @@ class PlanePanel final : public PanelType {
   }
 
   double mold_cost() const override { return 1.0; }
+
+  PanelCubic TaylorCubic(const Eigen::VectorXd& shape) const override {
+    if (shape.size() != 0) throw Error(kId, "expects 0 shape parameters, got " + std::to_string(shape.size()));
+    return PlaneCubic();
+  }
+  bool uses_centering() const override { return false; }
 };
 
 void Register(PluginRegistrar& registrar) {

@@ -188,6 +188,16 @@ class TorusPanel final : public PanelType {
 
   double mold_cost() const override { return mold_cost_; }
 
+  PanelCubic TaylorCubic(const Eigen::VectorXd& shape) const override {
+    if (!IsValidShape(shape)) throw Error(kId, "expects 3 finite shape parameters (R1, R2, sigma), R1, R2 > 0");
+    return TorusCubic(shape[0], shape[1], shape[2]);
+  }
+  // sigma says where on the meridian a panel sits: each panel made from a torus mold has its own.
+  int num_placement_parameters() const override { return 1; }
+  bool IsValidShape(const Eigen::VectorXd& shape) const override {
+    return shape.size() == 3 && shape.allFinite() && shape[0] > 0 && shape[1] > 0;
+  }
+
  private:
   double mold_cost_;
 };

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "formwork/panel_metric.h"
 #include "formwork/parameter.h"
 
 namespace formwork {
@@ -47,8 +48,32 @@ class PanelType {
   /// determine a panel (too few, or all coincident).
   virtual PanelFit Fit(const Eigen::Matrix<double, Eigen::Dynamic, 3>& points) const = 0;
 
-  /// Relative cost of making one new mold of this type (a plane is cheapest).
+  /// Relative cost of making one new mold of this type (a plane is cheapest). Paneling uses the
+  /// design's cost set instead (formwork/paneling_design.h); this is the type's own default.
   virtual double mold_cost() const = 0;
+
+  /// The Taylor cubic of the canonical surface at the canonical origin, in the canonical frame
+  /// (Appendix B; formwork/panel_metric.h): the origin lies on the surface with normal +z, the
+  /// x and y axes are its principal directions and z points towards the centre of curvature of
+  /// x (a >= |b| where the type allows it). The 6D pruning of the discrete paneling step
+  /// compares these with the segments' cubics. Throws formwork::Error for an invalid shape.
+  virtual PanelCubic TaylorCubic(const Eigen::VectorXd& shape) const = 0;
+
+  /// How many of the last shape parameters place a panel on its mold rather than shape the
+  /// mold (the torus: sigma, where on the meridian the panel centre lies, 4.3.1 "Panel
+  /// Centering"). Panels made from one mold share the other parameters; each has its own
+  /// placement parameters. 0 by default.
+  virtual int num_placement_parameters() const { return 0; }
+
+  /// Whether the centering energy (4.6) applies: false for surfaces on which a panel can slide
+  /// without changing what the mold makes (the thesis exempts planes and cylinders).
+  virtual bool uses_centering() const { return true; }
+
+  /// Whether `shape` is a valid shape vector (right size, finite, within the type's domain,
+  /// e.g. R > 0). The solvers reject trial shapes for which this is false.
+  virtual bool IsValidShape(const Eigen::VectorXd& shape) const {
+    return shape.size() == num_shape_parameters() && shape.allFinite();
+  }
 };
 
 /// A panel type: identity, documentation and declared parameters, and a factory.

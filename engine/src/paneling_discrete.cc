@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: MIT
+// The discrete step of paneling (thesis 4.3.2): candidate molds (every allowed type fitted to
+// every segment, plus the current depot), pruning of mold-segment pairs in the 6D metric space
+// of Appendix B, local registration of the survivors, the sets S_k, the greedy set cover of
+// A.2, custom cubic molds for uncovered segments, and the gather step.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "formwork/error.h"
+#include "formwork/panel_metric.h"
+#include "formwork/set_cover.h"
+#include "paneling_state.h"
+
+namespace formwork::paneling {
+namespace {
+
+// A mold-segment pair that meets the thresholds, with the placement registration found.
+struct Fit {
+  int mold = -1;
+  PanelPlacement placement;
+  double max_divergence = 0;
+};
+
+// Nearest candidates kept per segment after the range query: the 6D distance is a lower bound
+// on nothing and an estimate of the registration error, so the closest ones are the ones worth
+// registering; beyond a few dozen the same molds repeat with tiny differences.
+constexpr int kMaxMatchesPerSegment = 32;
+// Pairs whose initial placement misses the thresholds by more than this factor are not
+// registered: registration moves a panel by a fraction of its error, not by several times it.
+constexpr double kRegistrationReach = 4.0;
+constexpr int kPairRegistrationIterations = 8;
+
+}  // namespace
+
+PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& thresholds) {
+  const auto start = std::chrono::steady_clock::now();
+  const int num_segments = state.num_segments();
+  PanelingStepReport report;
+  report.stage = "discrete";
+  report.thresholds = thresholds;
+
+  // Representative cubics C_i (in their principal frames) and half side lengths.
+  std::vector<SegmentCubic> representatives(num_segments);
+  std::vector<char> has_representative(num_segments, 0);
+  std::vector<double> half_sides(num_segments);
+  ParallelFor(state.num_threads, num_segments, [&](int i) {
+    half_sides[i] = 0.5 * std::sqrt(state.network.segment_areas[i]);
+    Eigen::MatrixX3d points, normals;
+    state.FitPoints(i, &points, &normals);
+    try {
+      representatives[i] = FitSegmentCubic(points, normals);
+      has_representative[i] = 1;
+    } catch (const Error&) {
+    }
+  });
+
+  // Candidate molds M': the current depot, then one new mold per allowed type and segment
+  // (types without shape parameters are one mold whatever segment they are fitted to).
+  std::vector<Mold> candidates;
+  for (const Mold& mold : state.molds) candidates.push_back(mold);
+  std::vector<std::vector<Fit>> fits(num_segments);
+  std::map<int, int> shapeless_mold;  // type -> candidate index
+  for (size_t t = 0; t < state.types.size(); ++t) {
+    if (!state.types[t].allowed || state.types[t].type->num_shape_parameters() != 0) continue;
+    int index = -1;
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      if (candidates[k].type == static_cast<int>(t)) index = static_cast<int>(k);
+    }
+    if (index < 0) {
+      index = static_cast<int>(candidates.size());
+      candidates.push_back({static_cast<int>(t), Eigen::VectorXd(0), false});
+    }
+    shapeless_mold[static_cast<int>(t)] = index;
+  }
+  std::vector<std::vector<std::pair<int, Fit>>> new_fits(num_segments);  // (type, fit)
+  ParallelFor(state.num_threads, num_segments, [&](int i) {
+    for (size_t t = 0; t < state.types.size(); ++t) {
+      if (!state.types[t].allowed) continue;
+      Fit fit;
+      PlacementMeasure measure;
+      if (!FitNewMold(state, static_cast<int>(t), i, &fit.placement, &measure)) continue;
+      fit.max_divergence = measure.max_divergence;
+      // Kept as a candidate even when it misses the thresholds here: it may suit others.
+      fit.mold = MeetsThresholds(measure, thresholds) ? 1 : 0;
+      new_fits[i].push_back({static_cast<int>(t), fit});
+    }
+  });
+  for (int i = 0; i < num_segments; ++i) {
+    for (auto& [type, fit] : new_fits[i]) {
+      const bool meets = fit.mold == 1;
+      auto shapeless = shapeless_mold.find(type);
+      if (shapeless != shapeless_mold.end()) {
+        fit.mold = shapeless->second;
+      } else {
+        fit.mold = static_cast<int>(candidates.size());
+        candidates.push_back({type, fit.placement.shape, false});
+      }
+      if (meets) fits[i].push_back(fit);
+    }
+  }
+  report.candidates = static_cast<long long>(candidates.size());
+  report.pairs = report.candidates * num_segments;
+
+  // Pruning: 6D range query around each representative, one index per size class of segments.
+  std::vector<PanelCubic> taylor(candidates.size());
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    taylor[k] = state.types[candidates[k].type].type->TaylorCubic(candidates[k].shape);
+  }
+  std::map<int, std::vector<int>> size_classes;  // class -> segments
+  for (int i = 0; i < num_segments; ++i) {
+    if (!has_representative[i]) continue;
+    size_classes[static_cast<int>(std::lround(std::log(half_sides[i]) / std::log(1.25)))].push_back(i);
+  }
+  const double radius = PanelPruningRadius(thresholds.divergence);
+  std::vector<std::vector<PanelMoldMatch>> matches(num_segments);
+  for (const auto& [size_class, segments] : size_classes) {
+    const PanelMetricIndex index(taylor, std::pow(1.25, size_class));
+    ParallelFor(state.num_threads, static_cast<int>(segments.size()), [&](int s) {
+      const int i = segments[s];
+      std::vector<PanelMoldMatch> found = index.Query(representatives[i].cubic, radius);
+      if (found.size() > kMaxMatchesPerSegment) found.resize(kMaxMatchesPerSegment);
+      matches[i] = std::move(found);
+    });
+  }
+
+  // Local registration of the surviving pairs.
+  std::vector<long long> pruned_pairs(num_segments, 0), registrations(num_segments, 0);
+  ParallelFor(state.num_threads, num_segments, [&](int i) {
+    const SegmentGeometry geometry = state.Geometry(i);
+    for (const PanelMoldMatch& match : matches[i]) {
+      const bool known = std::any_of(fits[i].begin(), fits[i].end(), [&](const Fit& f) { return f.mold == match.mold; });
+      if (known) continue;
+      ++pruned_pairs[i];
+      const Mold& mold = candidates[match.mold];
+      const PanelType& type = *state.types[mold.type].type;
+      Fit fit;
+      fit.mold = match.mold;
+      fit.placement.shape = mold.shape;
+      fit.placement.frame = VariantFrame(representatives[i].frame, match.variant);
+      PlacementMeasure measure = MeasurePlacement(type, fit.placement, geometry, state.weights);
+      if (!MeetsThresholds(measure, thresholds)) {
+        if (!measure.valid || measure.max_divergence > kRegistrationReach * thresholds.divergence ||
+            measure.max_angle > kRegistrationReach * 0.5 * thresholds.kink) {
+          continue;
+        }
+        ++registrations[i];
+        measure = RegisterPanel(type, geometry, state.weights, ShapeFreedom::kPlacementOnly,
+                                kPairRegistrationIterations, &fit.placement);
+        if (!MeetsThresholds(measure, thresholds)) continue;
+      }
+      fit.max_divergence = measure.max_divergence;
+      fits[i].push_back(std::move(fit));
+    }
+  });
+  for (int i = 0; i < num_segments; ++i) {
+    report.pairs_after_pruning += pruned_pairs[i];
+    report.registrations += registrations[i];
+  }
+  // Every segment's own fits count as registered pairs too.
+  report.pairs_after_pruning += static_cast<long long>(num_segments) * static_cast<long long>(state.types.size());
+
+  // Set cover over the sets S_k. Units are panel areas when some type prices panels per square
+  // metre; per-panel prices of the other types are then spread over the mean panel area (the
+  // final cost below is exact either way).
+  bool per_area = false;
+  for (const TypeEntry& entry : state.types) per_area = per_area || entry.cost.panel_per_square_metre;
+  double mean_area = 0;
+  for (double a : state.network.segment_areas) mean_area += a / num_segments;
+  SetCoverProblem problem;
+  problem.units.assign(num_segments, 1.0);
+  if (per_area) problem.units = state.network.segment_areas;
+  problem.sets.resize(candidates.size());
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    const PanelCost& cost = state.types[candidates[k].type].cost;
+    problem.sets[k].set_cost = cost.mold;
+    problem.sets[k].element_cost =
+        per_area && !cost.panel_per_square_metre ? cost.panel / mean_area : cost.panel;
+  }
+  for (int i = 0; i < num_segments; ++i) {
+    std::sort(fits[i].begin(), fits[i].end(), [](const Fit& a, const Fit& b) { return a.mold < b.mold; });
+    fits[i].erase(std::unique(fits[i].begin(), fits[i].end(), [](const Fit& a, const Fit& b) { return a.mold == b.mold; }),
+                  fits[i].end());
+    for (const Fit& fit : fits[i]) problem.sets[fit.mold].elements.push_back(i);
+  }
+  const SetCoverSolution greedy = GreedySetCover(problem);
+  std::vector<int> depot;
+  for (const SetCoverChoice& choice : greedy.chosen) depot.push_back(choice.set);
+  auto find_fit = [&](int i, int mold) -> const Fit* {
+    for (const Fit& fit : fits[i]) {
+      if (fit.mold == mold) return &fit;
+    }
+    return nullptr;
+  };
+  const SetCoverSolution gathered = GatherSetCover(problem, depot, [&](int i, int mold) {
+    const Fit* fit = find_fit(i, mold);
+    return fit ? fit->max_divergence : std::numeric_limits<double>::infinity();
+  });
+
+  // The new depot and assignments; uncovered segments get their own best-fit cubic.
+  std::vector<Mold> molds;
+  std::map<int, int> depot_index;
+  std::vector<Panel> panels(num_segments);
+  for (int i = 0; i < num_segments; ++i) {
+    const int set = gathered.assignment[i];
+    if (set < 0) continue;
+    auto [it, inserted] = depot_index.emplace(set, static_cast<int>(molds.size()));
+    if (inserted) molds.push_back(candidates[set]);
+    panels[i].mold = it->second;
+    panels[i].placement = find_fit(i, set)->placement;
+  }
+  for (int i : gathered.uncovered) {
+    Panel panel;
+    PlacementMeasure measure;
+    if (!FitNewMold(state, state.cubic_type, i, &panel.placement, &measure)) {
+      // No cubic either (degenerate samples): keep the segment's previous panel and mold.
+      panel.placement = state.panels[i].placement;
+      Mold previous = state.molds[state.panels[i].mold];
+      panel.mold = static_cast<int>(molds.size());
+      molds.push_back(previous);
+    } else {
+      panel.mold = static_cast<int>(molds.size());
+      molds.push_back({state.cubic_type, panel.placement.shape, true});
+    }
+    panels[i] = panel;
+  }
+  state.molds = std::move(molds);
+  state.panels = std::move(panels);
+  state.CompactMolds();
+  report.cost = state.TotalCost();
+  report.molds = state.UsedMolds();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace formwork::paneling

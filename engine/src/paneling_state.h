@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MIT
+// Internal to formwork_engine: the state the steps of paneling (paneling.cc,
+// paneling_discrete.cc, paneling_continuous.cc) share: the curve network and its displacements,
+// the panel types with their costs, the mold depot and every panel's mold and placement.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "formwork/curve_network.h"
+#include "formwork/panel_registration.h"
+#include "formwork/panel_type.h"
+#include "formwork/paneling.h"
+#include "formwork/reference_surface.h"
+
+namespace formwork::paneling {
+
+struct TypeEntry {
+  std::string id;
+  std::unique_ptr<PanelType> type;
+  PanelCost cost;
+  bool allowed = true;  ///< false only for panel.cubic when it serves custom molds alone
+};
+
+struct Mold {
+  int type = -1;           ///< index into State::types
+  Eigen::VectorXd shape;   ///< full shape; the placement part is that of the segment it came from
+  bool custom = false;
+};
+
+struct Panel {
+  int mold = -1;
+  PanelPlacement placement;
+};
+
+struct State {
+  const PanelingDesign* design = nullptr;
+  const ReferenceSurface* reference = nullptr;
+  CurveNetwork network;
+  Eigen::VectorXd d;                  ///< L displacements along the rest normals
+  Eigen::MatrixX3d sample_normals;    ///< L x 3: normals the discrete step registers against
+  /// Per segment, interior points of F (and their normals) that join the boundary samples for
+  /// fitting only (boundary samples alone do not determine a cubic on a triangle).
+  std::vector<Eigen::MatrixX3d> interior_points, interior_normals;
+  std::vector<TypeEntry> types;
+  int cubic_type = -1;                ///< the type custom molds use
+  std::vector<Mold> molds;
+  std::vector<Panel> panels;          ///< one per segment
+  RegistrationWeights weights;
+  PanelingWeights global_weights;
+  int num_threads = 2;
+
+  int num_segments() const { return network.num_segments(); }
+  const PanelType& TypeOf(int panel) const { return *types[molds[panels[panel].mold].type].type; }
+  /// The segment's boundary samples at their current positions with `sample_normals`.
+  SegmentGeometry Geometry(int segment) const;
+  /// Boundary samples plus interior points, for PanelType::Fit and FitSegmentCubic.
+  void FitPoints(int segment, Eigen::MatrixX3d* points, Eigen::MatrixX3d* normals) const;
+  double PanelCostOf(int type, int segment) const;
+  /// Total cost (4.1): every used mold once plus every panel.
+  double TotalCost() const;
+  int UsedMolds() const;
+  /// Drops molds no panel uses and renumbers.
+  void CompactMolds();
+};
+
+/// Whether a local measure meets the thresholds: divergence <= epsilon and the angle to the
+/// sample normals <= delta / 2 (two panels each within delta / 2 of the common normal kink by
+/// at most delta).
+bool MeetsThresholds(const PlacementMeasure& measure, const PanelingThresholds& thresholds);
+
+/// Fits a new mold of `type` to `segment` (PanelType::Fit, then local registration with all
+/// shape parameters free). False if the type cannot fit the points.
+bool FitNewMold(const State& state, int type, int segment, PanelPlacement* placement, PlacementMeasure* measure);
+
+/// Runs `body(i)` for i in [0, n) on state.num_threads threads.
+void ParallelFor(int num_threads, int n, const std::function<void(int)>& body);
+
+/// Per-sample and per-panel quality of the current solution.
+struct SolutionMeasure {
+  std::vector<double> max_divergence, max_kink, max_gap;  ///< per panel
+  Eigen::MatrixX3d panel_normals_mean;  ///< L x 3: mean of the adjacent panels' normals
+};
+SolutionMeasure MeasureSolution(const State& state);
+
+/// The discrete step of 4.3.2 at thresholds (epsilon', delta'); replaces molds and panels.
+PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& thresholds);
+/// The continuous step of 4.3.1: Gauss-Newton on (4.7) with the assignments fixed.
+PanelingStepReport ContinuousStep(State& state, int max_iterations);
+
+}  // namespace formwork::paneling
