@@ -2,9 +2,9 @@
 # The `formwork` command-line tool: one file per subcommand.
 add_executable(formwork main.cc info_command.cc plugins_command.cc deform_command.cc
                         curvature_command.cc curvature_processing_command.cc image_command.cc
-                        output_files.cc)
+                        panel_command.cc output_files.cc)
 target_link_libraries(formwork PRIVATE formwork_engine CLI11::CLI11)
-# `curvature --render/--histogram` use the VTK plots when they are built (with the GUI).
+# `curvature --render/--histogram` and `panel` use the VTK plots when they are built (with the GUI).
 if(TARGET formwork_render)
   target_link_libraries(formwork PRIVATE formwork_render)
   target_compile_definitions(formwork PRIVATE FORMWORK_HAVE_RENDER)

@@ -24,5 +24,6 @@ Runner AddPluginsCommand(CLI::App& app);
 Runner AddDeformCommand(CLI::App& app);
 Runner AddCurvatureCommand(CLI::App& app);
 Runner AddImageCommand(CLI::App& app);
+Runner AddPanelCommand(CLI::App& app);
 
 }  // namespace formwork::cli

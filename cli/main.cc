@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add(AddDeformCommand(app));
   add(AddCurvatureCommand(app));
   add(AddImageCommand(app));
+  add(AddPanelCommand(app));
 
   try {
     app.parse(argc, argv);
