@@ -23,4 +23,5 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindCurvatureProcessing(m);
   fp::BindImage(m);
   fp::BindImageDeformation(m);
+  fp::BindPaneling(m);
 }

@@ -15,6 +15,8 @@ The same engine calls the CLI and the GUI make, on numpy arrays:
 - Curvature: ``curvature`` (principal, mean and Gaussian curvature per vertex at a scale);
   ``process_curvature`` (curvature-domain shape processing: filtered curvature targets
   reconstructed into a surface, thesis 3.6).
+- Paneling (thesis chapter 4): ``panel`` (a design file to the report dict of
+  ``formwork panel --json``) and ``read_panel_design``.
 - Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
   ``panel_type``.
 
@@ -81,6 +83,9 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     read_image,
     warp_image,
     write_image,
+    # paneling
+    panel,
+    read_panel_design,
 )
 
 __all__ = [
@@ -95,6 +100,7 @@ __all__ = [
     "curvature",
     "process_curvature",
     "ImageDeformation", "deform_image", "read_image", "warp_image", "write_image",
+    "panel", "read_panel_design",
 ]
 
 # Show the public names in reprs, help() and tracebacks (formwork.Mesh, not
