@@ -62,6 +62,12 @@ nlohmann::json TransformJson(const Eigen::Isometry3d& frame) {
   return rows;
 }
 
+nlohmann::json ShapeJson(const Eigen::VectorXd& shape) {
+  nlohmann::json values = nlohmann::json::array();
+  for (Eigen::Index j = 0; j < shape.size(); ++j) values.push_back(Number(shape[j]));
+  return values;
+}
+
 bool ValidMold(const PanelingResult& result, int mold) {
   return mold >= 0 && mold < static_cast<int>(result.molds.size());
 }
@@ -248,6 +254,9 @@ nlohmann::json PanelingReportJson(const PanelingResult& result, const PanelingDe
                       {"type", p.type},
                       {"mold", ValidMold(result, p.mold) ? nlohmann::json(p.mold) : nlohmann::json(nullptr)},
                       {"transform", TransformJson(p.frame)},
+                      {"parameters", ShapeJson(p.shape.size() > 0 || !ValidMold(result, p.mold)
+                                                   ? p.shape
+                                                   : result.molds[p.mold].shape)},
                       {"area_m2", Number(p.area)},
                       {"max_divergence_mm", Number(p.max_divergence * kMillimetresPerMetre)},
                       {"max_kink_deg", Number(p.max_kink * kDegreesPerRadian)},
@@ -258,11 +267,9 @@ nlohmann::json PanelingReportJson(const PanelingResult& result, const PanelingDe
   nlohmann::json molds = nlohmann::json::array();
   for (size_t k = 0; k < result.molds.size(); ++k) {
     const MoldResult& m = result.molds[k];
-    nlohmann::json parameters = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.shape.size(); ++j) parameters.push_back(Number(m.shape[j]));
     molds.push_back({{"id", static_cast<int>(k)},
                      {"type", m.type},
-                     {"parameters", parameters},
+                     {"parameters", ShapeJson(m.shape)},
                      {"panels", made[k]},
                      {"custom", m.custom}});
   }
@@ -461,7 +468,9 @@ std::vector<TrimmedPanel> TrimPanels(const PanelingResult& result, const PluginR
       const PanelTypeDescriptor& descriptor = registry.GetPanelType(mold.type);
       type = descriptor.create(ResolveParameters(descriptor.id, descriptor.parameters, {}));
     }
-    trimmed.push_back(TrimPanel(panel, *type, mold.shape));
+    // The panel's own shape carries its placement parameters (the torus angle sigma); a
+    // result without one (built by hand) uses the mold's.
+    trimmed.push_back(TrimPanel(panel, *type, panel.shape.size() > 0 ? panel.shape : mold.shape));
   }
   return trimmed;
 }

@@ -305,19 +305,27 @@ void RenderMoldReuseHistogram(const PanelingResult& result, const std::string& p
     column->SetName(type.c_str());
     table->AddColumn(column);
   }
-  table->SetNumberOfRows(static_cast<vtkIdType>(bins.size()));
+  // One row per reuse count 1..widest, empty ones included: vtkPlotBar makes every bar as wide
+  // as the smallest spacing of the x values, so gaps in x would make wide bars.
   int largest = 0, total_panels = 0, total_molds = 0, widest = 0;
-  for (size_t b = 0; b < bins.size(); ++b) {
-    table->SetValue(static_cast<vtkIdType>(b), 0, bins[b].panels_per_mold);
+  for (const MoldReuseBin& bin : bins) {
+    largest = std::max(largest, bin.panels);
+    widest = std::max(widest, bin.panels_per_mold);
+    total_panels += bin.panels;
+    total_molds += bin.molds;
+  }
+  table->SetNumberOfRows(widest);
+  for (int k = 1; k <= widest; ++k) {
+    table->SetValue(k - 1, 0, k);
+    for (size_t t = 0; t < types.size(); ++t) table->SetValue(k - 1, static_cast<vtkIdType>(t + 1), 0.0);
+  }
+  for (const MoldReuseBin& bin : bins) {
     for (size_t t = 0; t < types.size(); ++t) {
-      const auto found = bins[b].panels_by_type.find(types[t]);
-      table->SetValue(static_cast<vtkIdType>(b), static_cast<vtkIdType>(t + 1),
-                      found == bins[b].panels_by_type.end() ? 0.0 : found->second);
+      const auto found = bin.panels_by_type.find(types[t]);
+      if (found != bin.panels_by_type.end()) {
+        table->SetValue(bin.panels_per_mold - 1, static_cast<vtkIdType>(t + 1), found->second);
+      }
     }
-    largest = std::max(largest, bins[b].panels);
-    widest = std::max(widest, bins[b].panels_per_mold);
-    total_panels += bins[b].panels;
-    total_molds += bins[b].molds;
   }
 
   vtkNew<vtkChartXY> chart;

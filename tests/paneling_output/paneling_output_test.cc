@@ -325,6 +325,31 @@ TEST(WritePanelsObj, GroupsMaterialsAndPointsOnMolds) {
       << mtl;
 }
 
+TEST(TrimPanels, PanelShapeWithPlacementParametersWins) {
+  // A panel's own shape vector (the mold's with the panel's placement parameters, e.g. the torus
+  // angle sigma) is what it is made with; here the mold's radius is deliberately wrong.
+  PanelingResult result = HandBuiltResult();
+  result.molds[1].shape = Eigen::VectorXd::Constant(1, 3 * kRadius);
+  result.panels[1].shape = Eigen::VectorXd::Constant(1, kRadius);
+  result.panels[2].shape = Eigen::VectorXd::Constant(1, kRadius);
+  const std::vector<TrimmedPanel> trimmed = TrimPanels(result, Registry());
+  ASSERT_EQ(trimmed.size(), 3u);
+  const std::unique_ptr<PanelType> cylinder = MakeType("panel.cylinder");
+  for (int i : {1, 2}) {
+    for (Eigen::Index v = 0; v < trimmed[i].vertices.rows(); ++v) {
+      EXPECT_LT(MoldDistance(*cylinder, result.panels[i].shape, result.panels[i].frame,
+                             trimmed[i].vertices.row(v).transpose()),
+                1e-9);
+    }
+  }
+  const nlohmann::json report = PanelingReportJson(result, HandBuiltDesign());
+  EXPECT_EQ(report["panel_results"][1]["parameters"], nlohmann::json({kRadius}));
+  EXPECT_EQ(report["mold_results"][1]["parameters"], nlohmann::json({3 * kRadius}));
+  // Without a panel shape, the panel reports its mold's.
+  EXPECT_EQ(PanelingReportJson(HandBuiltResult(), HandBuiltDesign())["panel_results"][1]["parameters"],
+            nlohmann::json({kRadius}));
+}
+
 TEST(WritePanelsObj, ReplacesExistingFilesAndRefusesAMissingFolder) {
   const TemporaryFolder folder;
   const fs::path obj = folder.path() / "out.obj";

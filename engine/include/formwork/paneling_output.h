@@ -46,6 +46,7 @@ std::vector<MoldReuseBin> MoldReuseHistogram(const PanelingResult& result);
 /// `max_kink_deg`, `max_gap_mm`, `within_thresholds_pct`, `max_deviation_mm`,
 /// `mean_deviation_mm`), `samples`, `pruning_share`, `seconds`, `panel_results` (index, segment, type,
 /// mold, transform as 4 rows of 4 (canonical -> world, translation in model units, metres),
+/// parameters = the panel's shape vector (the mold's with the panel's placement parameters),
 /// area_m2, max_divergence_mm, max_kink_deg, max_gap_mm, within_thresholds, boundary_samples),
 /// `mold_results` (id, type, parameters = the shape vector, panels, custom), `steps` (iteration,
 /// stage, seconds, thresholds {divergence_mm, kink_deg}, cost, molds, candidates, pairs,
@@ -85,8 +86,9 @@ struct TrimmedPanel {
 TrimmedPanel TrimPanel(const PanelResult& panel, const PanelType& type, const Eigen::VectorXd& shape,
                        int interior_points = 16);
 
-/// TrimPanel for every panel, with one PanelType per type id from `registry` (default
-/// parameters). Throws formwork::Error for an unknown type id or a bad mold index.
+/// TrimPanel for every panel with its PanelResult::shape (the mold's shape if that is empty),
+/// with one PanelType per mold type id from `registry` (default parameters). Throws
+/// formwork::Error for an unknown type id or a bad mold index.
 std::vector<TrimmedPanel> TrimPanels(const PanelingResult& result, const PluginRegistry& registry);
 
 /// The colour (RGB in [0, 1]) of a panel type in the OBJ materials and the renders: plane grey,
