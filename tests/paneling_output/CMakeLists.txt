@@ -5,6 +5,19 @@
 formwork_add_gtest(paneling_output_test SOURCES paneling_output_test.cc)
 add_dependencies(paneling_output_test panel_plane panel_cylinder)
 
+# The Python binding (formwork.panel, formwork.read_panel_design), against the build tree.
+if(TARGET _formwork)
+  set(_environment PYTHONPATH=${PROJECT_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1 FORMWORK_PLUGIN_PATH=)
+  if(TARGET formwork)
+    list(APPEND _environment FORMWORK_CLI=$<TARGET_FILE:formwork>)
+  endif()
+  add_test(NAME paneling_output.python
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test_paneling_python.py
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(paneling_output.python PROPERTIES ENVIRONMENT "${_environment}" TIMEOUT 300)
+endif()
+
 if(NOT TARGET formwork_render)
   return()
 endif()
