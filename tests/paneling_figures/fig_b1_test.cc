@@ -177,12 +177,18 @@ struct Pair {
   /// that registration may change; the mold's Taylor cubic depends on it); else `distance`.
   double distance_any_sigma = 0;
   double sigma_before = 0, sigma_after = 0;  // torus molds: sigma of the mold, after registration
+  /// Max divergence the discrete step (engine/src/paneling_discrete.cc) would find for the pair:
+  /// the closest variant's placement, registered for 8 iterations only if it misses by at most
+  /// 4 epsilon and 4 delta / 2 (delta = 3 deg); infinity if it would not register it.
+  double error_discrete_step = 0;
+  bool out_of_reach = false;  // the discrete step would not register it at all
 };
 
 TEST(FigB1, SixDDistancePredictsRegistrationError) {
   constexpr int kPairs = 3000;
   constexpr double kHalfSide = 1.0;   // 2 x 2 m segments
   constexpr double kEpsilon = 0.006;  // 6 mm
+  constexpr double kDelta = 3.0 * M_PI / 180.0;  // only for the discrete step's reach test
   constexpr int kIterations = 20;
   const auto start = std::chrono::steady_clock::now();
   std::map<std::string, std::unique_ptr<PanelType>> types;
@@ -227,6 +233,19 @@ TEST(FigB1, SixDDistancePredictsRegistrationError) {
             PanelDistance(representative.cubic, TorusCubic(mold.shape[0], mold.shape[1], sigma), kHalfSide));
       }
     }
+    {
+      PanelPlacement placement{mold.shape, VariantFrame(representative.frame, closest)};
+      PlacementMeasure measure = MeasurePlacement(mold_type, placement, segment.boundary, weights);
+      pair.error_discrete_step = std::numeric_limits<double>::infinity();
+      if (measure.valid && measure.max_divergence <= kEpsilon) {
+        pair.error_discrete_step = measure.max_divergence;
+      } else if (measure.valid && measure.max_divergence <= 4 * kEpsilon && measure.max_angle <= 4 * 0.5 * kDelta) {
+        measure = RegisterPanel(mold_type, segment.boundary, weights, ShapeFreedom::kPlacementOnly, 8, &placement);
+        if (measure.valid) pair.error_discrete_step = measure.max_divergence;
+      } else {
+        pair.out_of_reach = true;
+      }
+    }
     pair.error = std::numeric_limits<double>::infinity();
     pair.error_best_variant = std::numeric_limits<double>::infinity();
     for (int v = 0; v < 8; ++v) {
@@ -255,13 +274,24 @@ TEST(FigB1, SixDDistancePredictsRegistrationError) {
   int meets = 0, kept = 0, kept_total = 0, best_variant_meets = 0, kept_any_sigma = 0;
   int meets_fixed = 0, kept_fixed = 0;  // molds without placement parameters (not tori)
   double worst_missed = 0;
-  std::map<std::string, std::pair<int, int>> missed_by_type;  // mold type -> (missed, meeting)
+  struct Counts {
+    int missed = 0, meeting = 0, meeting_closest = 0, found_by_discrete_step = 0, out_of_reach = 0;
+  };
+  std::map<std::string, Counts> by_type;  // "segment type / mold type"
+  int found_by_discrete_step = 0;
   for (const Pair& p : pairs) {
     if (p.distance <= radius) ++kept_total;
     if (p.error_best_variant <= kEpsilon) ++best_variant_meets;
     if (p.error > kEpsilon) continue;
     ++meets;
-    ++missed_by_type[p.segment_type + " / " + p.mold_type].second;
+    Counts& counts = by_type[p.segment_type + " / " + p.mold_type];
+    ++counts.meeting;
+    if (p.error_best_variant <= kEpsilon) ++counts.meeting_closest;
+    if (p.error_best_variant <= kEpsilon && p.out_of_reach) ++counts.out_of_reach;
+    if (p.distance <= radius && p.error_discrete_step <= kEpsilon) {
+      ++counts.found_by_discrete_step;
+      ++found_by_discrete_step;
+    }
     if (p.distance_any_sigma <= radius) ++kept_any_sigma;
     if (p.mold_type != "panel.torus") {
       ++meets_fixed;
@@ -270,7 +300,7 @@ TEST(FigB1, SixDDistancePredictsRegistrationError) {
     if (p.distance <= radius) {
       ++kept;
     } else {
-      ++missed_by_type[p.segment_type + " / " + p.mold_type].first;
+      ++counts.missed;
       worst_missed = std::max(worst_missed, p.distance);
       std::printf("   missed: %s segment, %s mold: distance %.2f mm (%.2f mm over all sigma), registration error %.2f mm "
                   "(%.2f mm from the closest variant)",
@@ -295,8 +325,13 @@ TEST(FigB1, SixDDistancePredictsRegistrationError) {
   const double recall_any_sigma = meets > 0 ? static_cast<double>(kept_any_sigma) / meets : 0.0;
   std::printf("   recall for cylinder and paraboloid molds: %.2f%% (%d of %d)\n", 100 * recall_fixed, kept_fixed, meets_fixed);
   std::printf("   recall with the torus distance minimized over sigma: %.2f%%\n", 100 * recall_any_sigma);
-  for (const auto& [key, counts] : missed_by_type) {
-    std::printf("   %-36s missed %d of %d meeting\n", key.c_str(), counts.first, counts.second);
+  std::printf("   found as the discrete step registers (closest variant, reach test, 8 iterations): %d of %d\n",
+              found_by_discrete_step, meets);
+  for (const auto& [key, counts] : by_type) {
+    std::printf("   %-36s %3d meet epsilon: %3d from the closest variant (%2d of them out of the discrete step's reach), "
+                "%3d found by the discrete step, %d pruned\n",
+                key.c_str(), counts.meeting, counts.meeting_closest, counts.out_of_reach, counts.found_by_discrete_step,
+                counts.missed);
   }
   // Binned view as in the figure: the mean registration error per distance decile.
   std::vector<size_t> order(pairs.size());
