@@ -385,6 +385,14 @@ TEST(Fig4_5, KMeansOnRadiusKinksMost) {
   std::printf("   (d) kink by this test's measure: %.3f deg\n", own_measure / kDeg);
   EXPECT_NEAR(own_measure, cover.max_kink, 0.05 * kDeg);
 
+  // The same depot and assignment placed as (b) and (c) are (fit, radius set, 100 iterations
+  // of registration), since the discrete step keeps a placement that meets the thresholds
+  // as it finds it and registers the others for 8 iterations only.
+  MethodResult set_cover_replaced;
+  set_cover_replaced.mold_radii = set_cover.mold_radii;
+  set_cover_replaced.assignment = set_cover.assignment;
+  PlaceAndMeasure(strip, *cylinder, &set_cover_replaced);
+  PrintMethod("(d') set cover depot placed as (b), (c)", strip, set_cover_replaced);
   const MethodResult minimax = MinimaxCurvatureCover(strip, *cylinder);
   PrintMethod("yardstick: minimax cover of 1/R", strip, minimax);
 
@@ -407,6 +415,8 @@ TEST(Fig4_5, KMeansOnRadiusKinksMost) {
   // angle everywhere: (c)'s worst panel (R = 5 on the 6.36 mold) is the strip's last one, with a
   // single neighbour that fits well, while in (d)'s large cluster (R 25 .. 10.3 on the 14.47
   // mold) neighbours at the cluster's ends deviate in the same sense and their angles add up.
+  // Not the reason: the discrete step's placements; placed as (b) and (c) are, the set cover's
+  // depot kinks the same (3.24 deg; only its divergence drops, from 16 to 10 mm).
   EXPECT_GT(radius.max_kink, curvature.max_kink);
   EXPECT_GT(radius.max_kink, set_cover.max_kink);
 }
