@@ -58,6 +58,7 @@ CurveNetwork BuildCurveNetwork(const ReferenceSurface& reference, const PolygonL
   for (Eigen::Index v = 0; v < num_vertices; ++v) {
     if (!used[v]) continue;
     const Eigen::Vector3d p = layout.positions.row(v).transpose();
+    if (!p.allFinite()) throw Error(layout.path, fmt::format("vertex {} has a non-finite coordinate", v));
     const SurfaceFoot foot = reference.Closest(p);
     if (foot.distance > tolerance) {
       throw Error(layout.path, fmt::format("vertex {} does not lie on the reference surface: it is {:.4g} m away "

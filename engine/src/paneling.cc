@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -128,6 +130,11 @@ void RefitCheapest(State& state, int segment, const PanelingThresholds& threshol
   PanelPlacement placement;
   PlacementMeasure measure;
   if (FitNewMold(state, state.cubic_type, segment, &placement, &measure)) {
+    if (std::getenv("FORMWORK_PANELING_DEBUG")) {
+      const SegmentGeometry g = state.Geometry(segment);
+      std::fprintf(stderr, "custom %d: div %.3g ang %.3g E %.3g offset %.3g\n", segment, measure.max_divergence,
+                   measure.max_angle, measure.energy, (g.barycenter - placement.frame.translation()).norm());
+    }
     (*new_panels)[segment].placement = placement;
     (*new_molds)[segment] = {state.cubic_type, placement.shape, true};
   }
@@ -165,6 +172,13 @@ int Reinitialize(State& state, const PanelingThresholds& target, const PanelingT
   }
   state.CompactMolds();
   return static_cast<int>(failing.size());
+}
+
+// Thresholds the re-initialization refits failing panels with: the current ones (4.3.3) or,
+// with FORMWORK_PANELING_REINIT=target, the targets.
+PanelingThresholds ReinitThresholds(const PanelingThresholds& target, const PanelingThresholds& current) {
+  const char* mode = std::getenv("FORMWORK_PANELING_REINIT");
+  return mode && std::string(mode) == "target" ? target : current;
 }
 
 void UpdateSampleNormals(State& state) { state.sample_normals = MeasureSolution(state).panel_normals_mean; }
@@ -284,6 +298,8 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
   };
 
   const PanelingThresholds target = design.thresholds;
+  std::string selected = "greedy";
+  PanelingResult interleaved;
   if (options.mode == PanelingMode::kGreedyLocal) {
     // Every segment its own cheapest mold meeting the targets; planes shared (no mold needed).
     const auto step_start = std::chrono::steady_clock::now();
@@ -340,8 +356,13 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
       state.panels[i] = {mold, placements[i]};
     }
 
+    // The planar start, kept for the single discrete step (the baseline, and kFull's safeguard).
+    const std::vector<Mold> start_molds = state.molds;
+    const std::vector<Panel> start_panels = state.panels;
+    const Eigen::MatrixX3d start_normals = state.sample_normals;
     if (options.mode == PanelingMode::kSingleDiscrete) {
       report_step(DiscreteStep(state, target), 1);
+      selected = "single_discrete";
     } else {
       const auto thresholds_at = [&](int iteration) {
         PanelingThresholds t;
@@ -354,7 +375,7 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
         PanelingStepReport step;
         step.stage = "initialize";
         step.thresholds = thresholds_at(0);
-        Reinitialize(state, target, step.thresholds);
+        Reinitialize(state, target, ReinitThresholds(target, step.thresholds));
         step.seconds = Elapsed(step_start);
         report_step(step, 0);
         PanelingStepReport continuous = ContinuousStep(state, design.continuous_iterations);
@@ -373,7 +394,7 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
         PanelingStepReport reinit;
         reinit.stage = "reinitialize";
         reinit.thresholds = current;
-        Reinitialize(state, target, current);
+        Reinitialize(state, target, ReinitThresholds(target, current));
         reinit.seconds = Elapsed(step_start);
         report_step(reinit, iteration + 1);
       }
@@ -381,10 +402,40 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
       PanelingStepReport final_step = DiscreteStep(state, target);
       final_step.stage = "final";
       report_step(final_step, design.iterations + 1);
+
+      // Safeguard: the single discrete step on the reference network. The interleaved
+      // iteration can end worse: while the thresholds are loose, cheap planar panels pass and
+      // the continuous steps flatten the network towards them, after which no smooth type fits
+      // it at the targets (docs/paneling.md, "Limitations").
+      interleaved = MakeResult(state, design);
+      state.molds = start_molds;
+      state.panels = start_panels;
+      state.sample_normals = start_normals;
+      state.d.setZero();
+      PanelingStepReport safeguard = DiscreteStep(state, target);
+      safeguard.stage = "safeguard";
+      report_step(safeguard, design.iterations + 1);
+      selected = "interleaved";
     }
   }
 
   PanelingResult result = MakeResult(state, design);
+  if (selected == "interleaved") {
+    const PanelingResult& single = result;
+    const bool single_better =
+        single.within_thresholds_pct > interleaved.within_thresholds_pct + 1e-9 ||
+        (single.within_thresholds_pct >= interleaved.within_thresholds_pct - 1e-9 && single.cost < interleaved.cost);
+    if (single_better) {
+      result.selected = "single_discrete";
+      result.interleaved_cost = interleaved.cost;
+      result.interleaved_within_pct = interleaved.within_thresholds_pct;
+    } else {
+      result = std::move(interleaved);
+      result.selected = "interleaved";
+    }
+  } else {
+    result.selected = selected;
+  }
   result.steps = steps;
   long long pairs = 0, kept = 0;
   for (const PanelingStepReport& step : steps) {

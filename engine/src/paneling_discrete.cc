@@ -24,10 +24,12 @@ struct Fit {
   double max_divergence = 0;
 };
 
-// Nearest candidates kept per segment after the range query: the 6D distance is a lower bound
-// on nothing and an estimate of the registration error, so the closest ones are the ones worth
-// registering; beyond a few dozen the same molds repeat with tiny differences.
-constexpr int kMaxMatchesPerSegment = 32;
+// Nearest candidates of each panel type kept per segment after the range query: the 6D
+// distance estimates the registration error, so the closest ones are the ones worth
+// registering, and beyond a dozen the same molds repeat with tiny differences. The cap is per
+// type because fits of different types to similar segments are all near: a common cap let the
+// double-curved fits crowd out the cheap cylinders on a cylinder facade.
+constexpr int kMaxMatchesPerType = 12;
 // Pairs whose initial placement misses the thresholds by more than this factor are not
 // registered: registration moves a panel by a fraction of its error, not by several times it.
 constexpr double kRegistrationReach = 4.0;
@@ -120,9 +122,11 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
     const PanelMetricIndex index(taylor, std::pow(1.25, size_class));
     ParallelFor(state.num_threads, static_cast<int>(segments.size()), [&](int s) {
       const int i = segments[s];
-      std::vector<PanelMoldMatch> found = index.Query(representatives[i].cubic, radius);
-      if (found.size() > kMaxMatchesPerSegment) found.resize(kMaxMatchesPerSegment);
-      matches[i] = std::move(found);
+      const std::vector<PanelMoldMatch> found = index.Query(representatives[i].cubic, radius);
+      std::map<int, int> per_type;
+      for (const PanelMoldMatch& match : found) {  // sorted by distance
+        if (++per_type[candidates[match.mold].type] <= kMaxMatchesPerType) matches[i].push_back(match);
+      }
     });
   }
 

@@ -244,6 +244,11 @@ nlohmann::json PanelingReportJson(const PanelingResult& result, const PanelingDe
   report["mean_deviation_mm"] = Number(result.mean_deviation * kMillimetresPerMetre);
   report["samples"] = result.num_samples;
   report["pruning_share"] = Number(result.pruning_share);
+  report["selected"] = result.selected;
+  if (result.selected == "single_discrete" && result.interleaved_cost > 0) {
+    report["interleaved"] = {{"cost", Number(result.interleaved_cost)},
+                             {"within_thresholds_pct", Number(result.interleaved_within_pct)}};
+  }
   report["seconds"] = Number(result.seconds);
 
   nlohmann::json panels = nlohmann::json::array();

@@ -172,6 +172,16 @@ struct CubicResidual {
   }
 };
 
+struct TangentialGauge {
+  double weight;
+  template <typename T>
+  bool operator()(const T* t, T* residual) const {
+    residual[0] = T(weight) * t[0];
+    residual[1] = T(weight) * t[1];
+    return true;
+  }
+};
+
 class CubicPanel final : public PanelType {
  public:
   explicit CubicPanel(double mold_cost) : mold_cost_(mold_cost) {}
@@ -207,13 +217,27 @@ class CubicPanel final : public PanelType {
     }
     ceres::Solver::Options options;
     options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = 200;
-    options.function_tolerance = 1e-16;
-    options.parameter_tolerance = 1e-16;
-    options.gradient_tolerance = 1e-20;
+    options.max_num_iterations = 50;
+    options.function_tolerance = 1e-12;
+    options.parameter_tolerance = 1e-12;
+    options.gradient_tolerance = 1e-16;
     options.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
+    // Sliding the frame along the surface and re-expanding the cubic there changes the surface
+    // only at fourth order, so on a gently curved segment the distances alone may let the origin
+    // drift far (metres) from the points. If it left the points' spread, solve again from the
+    // start with a weak pull of the tangential translation towards zero: the origin stays above
+    // the centroid, where the mold is centred (4.6), and the fit is as good to that order.
+    if (std::hypot(t[0], t[1]) > 0.5 * (principal.spread[1] + principal.spread[2])) {
+      std::fill(w, w + 3, 0.0);
+      std::fill(t, t + 3, 0.0);
+      shape[0] = start.a, shape[1] = start.b, shape[2] = start.c, shape[3] = start.d, shape[4] = start.e,
+      shape[5] = start.f;
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TangentialGauge, 2, 3>(new TangentialGauge{1e-3}),
+                               nullptr, t);
+      ceres::Solve(options, &problem, &summary);
+    }
     if (!Eigen::Map<Eigen::Matrix<double, 6, 1>>(shape).allFinite()) throw Error(kId, "the fit diverged");
 
     Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();

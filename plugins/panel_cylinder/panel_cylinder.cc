@@ -114,10 +114,10 @@ class CylinderPanel final : public PanelType {
     problem.SetParameterLowerBound(&radius, 0, 1e-9 * extent);
     ceres::Solver::Options options;
     options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = 200;
-    options.function_tolerance = 1e-16;
-    options.parameter_tolerance = 1e-16;
-    options.gradient_tolerance = 1e-20;
+    options.max_num_iterations = 50;
+    options.function_tolerance = 1e-12;
+    options.parameter_tolerance = 1e-12;
+    options.gradient_tolerance = 1e-16;
     options.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);

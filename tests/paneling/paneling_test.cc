@@ -2,6 +2,7 @@
 // Whole paneling runs on designs with known answers (tests/paneling/test_designs.h).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "formwork/error.h"
@@ -54,6 +55,140 @@ TEST(Paneling, HyparParaboloidsReachNearZeroDivergence) {
   const PanelingResult result = RunPaneling(design, Registry());
   Print("hypar", result);
   EXPECT_GT(result.within_thresholds_pct, 95.0);
+}
+
+}  // namespace
+}  // namespace formwork
+
+namespace formwork {
+namespace {
+
+using paneling_test::CylinderDesign;
+using paneling_test::HyparDesign;
+using paneling_test::PlaneDesign;
+
+bool AllFinite(const PanelingResult& r) {
+  bool finite = std::isfinite(r.cost) && std::isfinite(r.max_divergence) && std::isfinite(r.max_kink) &&
+                std::isfinite(r.max_gap) && std::isfinite(r.max_deviation) && std::isfinite(r.mean_deviation);
+  for (const PanelResult& p : r.panels) {
+    finite = finite && p.frame.matrix().allFinite() && p.shape.allFinite() && std::isfinite(p.max_divergence) &&
+             std::isfinite(p.max_kink);
+    for (const Eigen::Vector3d& b : p.boundary) finite = finite && b.allFinite();
+  }
+  for (const MoldResult& m : r.molds) finite = finite && m.shape.allFinite();
+  return finite;
+}
+
+TEST(Paneling, HyparWithPlanesOnlyLeavesPanelsFailing) {
+  PanelingDesign design = HyparDesign(24, 16, 2.4, 2);
+  design.panel_types = {"panel.plane"};
+  design.iterations = 2;
+  const PanelingResult result = RunPaneling(design, Registry());
+  Print("hypar, planes only", result);
+  // Grid quads of a hyperbolic paraboloid are not planar (its rulings are the diagonals): the
+  // panels planes cannot make within the thresholds get custom cubic molds (4.3.2), which the
+  // discrete steps may then reuse for other segments.
+  const int not_planar = static_cast<int>(result.panels.size()) - result.by_type.at("panel.plane").panels;
+  std::printf("planes only: %d of %zu panels cannot be planar at (6 mm, 3 deg); %d custom molds\n", not_planar,
+              result.panels.size(), result.custom_molds);
+  EXPECT_GT(not_planar, 0);
+  EXPECT_GT(result.custom_molds, 0);
+  EXPECT_TRUE(AllFinite(result));
+}
+
+TEST(Paneling, CylinderFacadeNeedsOneCylinderMoldPerBand) {
+  // Radius 20 m, a 60 degree sector, 8 m high, 2 m panels: 10 bands along the axis, every
+  // panel a congruent piece of one cylinder.
+  PanelingDesign design = CylinderDesign(20, M_PI / 3, 8, 2);
+  design.panel_types = {"panel.plane", "panel.cylinder"};
+  design.iterations = 2;
+  const PanelingResult result = RunPaneling(design, Registry());
+  Print("cylinder facade", result);
+  const int bands = static_cast<int>(std::lround(20 * M_PI / 3 / 2));
+  EXPECT_LE(result.by_type.at("panel.cylinder").molds, bands);
+  EXPECT_GE(result.by_type.at("panel.cylinder").panels, static_cast<int>(result.panels.size()) * 9 / 10);
+  EXPECT_GT(result.within_thresholds_pct, 95.0);
+  EXPECT_TRUE(AllFinite(result));
+}
+
+TEST(Paneling, FullAlgorithmCostsLessThanBothBaselines) {
+  PanelingDesign design = HyparDesign(24, 16, 2.4, 2);
+  design.iterations = 3;
+  PanelingOptions options;
+  const PanelingResult full = RunPaneling(design, Registry(), options);
+  options.mode = PanelingMode::kSingleDiscrete;
+  const PanelingResult single = RunPaneling(design, Registry(), options);
+  options.mode = PanelingMode::kGreedyLocal;
+  const PanelingResult greedy = RunPaneling(design, Registry(), options);
+  Print("full", full);
+  Print("single discrete", single);
+  Print("greedy local", greedy);
+  std::printf("full returned the %s solution (interleaved cost %.2f)\n", full.selected.c_str(),
+              full.selected == "interleaved" ? full.cost : full.interleaved_cost);
+  // The full algorithm never returns less than the single discrete step (its safeguard), and
+  // mold reuse makes it far cheaper than fitting every segment on its own.
+  EXPECT_LE(full.cost, single.cost + 1e-9);
+  EXPECT_GE(full.within_thresholds_pct, single.within_thresholds_pct - 1e-9);
+  EXPECT_LT(full.cost, 0.5 * greedy.cost);
+  EXPECT_TRUE(AllFinite(full) && AllFinite(single) && AllFinite(greedy));
+}
+
+std::string RunError(const PanelingDesign& design, const PanelingOptions& options = {}) {
+  try {
+    RunPaneling(design, Registry(), options);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Paneling, BadInputIsRefusedWithAClearMessage) {
+  const PanelingDesign good = PlaneDesign(8, 4, 2);
+  {
+    PanelingDesign design = good;
+    design.panel_types = {"panel.plane", "panel.cone"};
+    EXPECT_NE(RunError(design).find("panel_types[1]: unknown panel type 'panel.cone'"), std::string::npos) << RunError(design);
+  }
+  {
+    PanelingDesign design = good;
+    design.layout.positions(3, 2) += 1.0;  // 1 m above the plane: the layout is 8.9 m across
+    EXPECT_NE(RunError(design).find("vertex 3 does not lie on the reference surface"), std::string::npos) << RunError(design);
+  }
+  {
+    PanelingDesign design = good;
+    design.layout.positions(4, 0) = std::nan("");
+    EXPECT_NE(RunError(design).find("vertex 4 has a non-finite coordinate"), std::string::npos) << RunError(design);
+  }
+  {
+    PanelingDesign design = good;
+    design.layout.faces[2] = {design.layout.faces[2][0], design.layout.faces[2][1], design.layout.faces[2][0]};
+    EXPECT_NE(RunError(design).find("face 2 repeats a vertex"), std::string::npos) << RunError(design);
+  }
+  {
+    // A sliver: three collinear layout vertices.
+    PanelingDesign design = good;
+    const int n = static_cast<int>(design.layout.positions.rows());
+    design.layout.positions.conservativeResize(n + 1, 3);
+    design.layout.positions.row(n) = 0.5 * (design.layout.positions.row(0) + design.layout.positions.row(1));
+    design.layout.faces.push_back({0, n, 1});
+    design.layout.face_lines.push_back(0);
+    EXPECT_NE(RunError(design).find("has zero area"), std::string::npos) << RunError(design);
+  }
+  {
+    PanelingDesign design = good;
+    design.thresholds.kink = 0;
+    EXPECT_NE(RunError(design).find("thresholds must be positive"), std::string::npos) << RunError(design);
+  }
+  {
+    PanelingDesign design = good;
+    design.costs.types.erase("panel.cylinder");
+    EXPECT_NE(RunError(design).find("costs: no entry for panel type 'panel.cylinder'"), std::string::npos) << RunError(design);
+  }
+  {
+    PanelingOptions options;
+    options.progress = [](const PanelingProgress&) { return false; };
+    EXPECT_NE(RunError(good, options).find("cancelled"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -120,6 +120,14 @@ struct PanelingResult {
   std::vector<PanelingStepReport> steps;
   PanelingThresholds target;
   PanelingWeights weights;          ///< as used (kink derived if it was < 0)
+  /// kFull: which solution is returned. The interleaved iteration's ("interleaved"), unless a
+  /// discrete step at the target thresholds on the reference network (the kSingleDiscrete
+  /// solution, computed as a safeguard) has more panels within the thresholds, or as many at a
+  /// lower cost ("single_discrete"); the interleaved solution's cost is then in
+  /// `interleaved_cost`. Other modes: the mode's own solution ("single_discrete", "greedy").
+  std::string selected;
+  double interleaved_cost = 0.0;
+  double interleaved_within_pct = 0.0;
 };
 
 /// Runs the paneling. Panel types come from `registry` by the design's ids. Throws
