@@ -130,11 +130,6 @@ void RefitCheapest(State& state, int segment, const PanelingThresholds& threshol
   PanelPlacement placement;
   PlacementMeasure measure;
   if (FitNewMold(state, state.cubic_type, segment, &placement, &measure)) {
-    if (std::getenv("FORMWORK_PANELING_DEBUG")) {
-      const SegmentGeometry g = state.Geometry(segment);
-      std::fprintf(stderr, "custom %d: div %.3g ang %.3g E %.3g offset %.3g\n", segment, measure.max_divergence,
-                   measure.max_angle, measure.energy, (g.barycenter - placement.frame.translation()).norm());
-    }
     (*new_panels)[segment].placement = placement;
     (*new_molds)[segment] = {state.cubic_type, placement.shape, true};
   }
@@ -149,6 +144,19 @@ int Reinitialize(State& state, const PanelingThresholds& target, const PanelingT
   std::vector<int> failing;
   for (int i = 0; i < n; ++i) {
     if (measure.max_divergence[i] > target.divergence || measure.max_kink[i] > target.kink) failing.push_back(i);
+  }
+  {
+    // The failing panels' samples go back to F with F's normals before the refit: their
+    // displacements were optimized for the panels being replaced (planes flatten the network
+    // while the thresholds are loose, and no smooth type fits the flattened network later; on
+    // the generated hypar this took the interleaved result from 46% to 85% of the panels within
+    // the thresholds). The next continuous step re-optimizes them with the new panels.
+    for (int i : failing) {
+      for (int l : state.network.segment_loops[i]) {
+        state.d[l] = 0.0;
+        state.sample_normals.row(l) = state.network.normals.row(l);
+      }
+    }
   }
   std::vector<Mold> new_molds(n);
   std::vector<Panel> new_panels(n);
@@ -172,13 +180,6 @@ int Reinitialize(State& state, const PanelingThresholds& target, const PanelingT
   }
   state.CompactMolds();
   return static_cast<int>(failing.size());
-}
-
-// Thresholds the re-initialization refits failing panels with: the current ones (4.3.3) or,
-// with FORMWORK_PANELING_REINIT=target, the targets.
-PanelingThresholds ReinitThresholds(const PanelingThresholds& target, const PanelingThresholds& current) {
-  const char* mode = std::getenv("FORMWORK_PANELING_REINIT");
-  return mode && std::string(mode) == "target" ? target : current;
 }
 
 void UpdateSampleNormals(State& state) { state.sample_normals = MeasureSolution(state).panel_normals_mean; }
@@ -375,7 +376,7 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
         PanelingStepReport step;
         step.stage = "initialize";
         step.thresholds = thresholds_at(0);
-        Reinitialize(state, target, ReinitThresholds(target, step.thresholds));
+        Reinitialize(state, target, step.thresholds);
         step.seconds = Elapsed(step_start);
         report_step(step, 0);
         PanelingStepReport continuous = ContinuousStep(state, design.continuous_iterations);
@@ -394,7 +395,7 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
         PanelingStepReport reinit;
         reinit.stage = "reinitialize";
         reinit.thresholds = current;
-        Reinitialize(state, target, ReinitThresholds(target, current));
+        Reinitialize(state, target, current);
         reinit.seconds = Elapsed(step_start);
         report_step(reinit, iteration + 1);
       }

@@ -9,8 +9,6 @@
 #include <ceres/ceres.h>
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -282,13 +280,6 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
   options.gradient_tolerance = 1e-10;
   options.reuse_factorization = false;
   const SolverSummary summary = Solve(problem, options, groups);
-  if (std::getenv("FORMWORK_PANELING_DEBUG")) {
-    for (const auto& it : {summary.iterations_report.front(), summary.iterations_report.back()}) {
-      std::fprintf(stderr, "continuous it %d F %.4g:", it.iteration, it.cost);
-      for (const auto& [name, e] : it.block_energies) std::fprintf(stderr, " %s %.4g", name.c_str(), e);
-      std::fprintf(stderr, "\n");
-    }
-  }
   report.energy_before = summary.initial_cost;
   report.energy_after = summary.final_cost;
   report.solver_iterations = summary.iterations;
