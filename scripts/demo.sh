@@ -37,3 +37,9 @@ PYTHONPATH="$build/python" /usr/bin/python3.11 "$root/scripts/make_fisheye_case.
   --out "$out/fisheye/corrected.png" --report "$out/fisheye/report.json" \
   --mesh "$out/fisheye/deformed.obj" --overwrite --quiet | sed -n 1,2p
 echo "wrote $out/fisheye/fisheye.png (input), corrected.png, report.json and deformed.obj"
+# Paneling (thesis chapter 4): a generated hyperbolic-paraboloid roof, 60 x 40 m, 651 panels.
+echo "== formwork panel: hyperbolic-paraboloid roof (scripts/make_panel_design.py hypar)"
+/usr/bin/python3.11 "$root/scripts/make_panel_design.py" hypar --out "$out/hypar" --force > /dev/null
+xvfb-run -a -s '-screen 0 1280x800x24' "$build/bin/formwork" panel "$out/hypar/hypar.json" \
+  --out "$out/hypar/result" --overwrite --quiet
+echo "wrote $out/hypar/result/report.json, panels.obj, panels.png and mold_reuse.png"
