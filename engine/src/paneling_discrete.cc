@@ -34,6 +34,8 @@ constexpr int kMaxMatchesPerType = 12;
 // registered: registration moves a panel by a fraction of its error, not by several times it.
 constexpr double kRegistrationReach = 4.0;
 constexpr int kPairRegistrationIterations = 8;
+// Values of a placement parameter each mold enters the 6D index with (besides its own).
+constexpr int kPlacementSamples = 7;
 
 }  // namespace
 
@@ -107,9 +109,37 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   report.pairs = report.candidates * num_segments;
 
   // Pruning: 6D range query around each representative, one index per size class of segments.
-  std::vector<PanelCubic> taylor(candidates.size());
+  // A mold whose type has placement parameters (the torus angle sigma) can make a panel at any
+  // value of them, so it enters the index once per value in a small set: the quantiles of the
+  // values its type's candidates were fitted at (a torus at one sigma alone would prune the
+  // panels that reuse it further along the meridian, tests/paneling_figures/fig_b1_test.cc).
+  struct Entry {
+    int mold;
+    Eigen::VectorXd shape;
+  };
+  std::vector<Entry> entries;
+  std::map<int, std::vector<double>> placement_values;  // type -> sorted values of its first placement parameter
+  for (const Mold& mold : candidates) {
+    const int num_placement = state.types[mold.type].type->num_placement_parameters();
+    if (num_placement > 0) placement_values[mold.type].push_back(mold.shape[mold.shape.size() - num_placement]);
+  }
+  for (auto& [type, values] : placement_values) std::sort(values.begin(), values.end());
   for (size_t k = 0; k < candidates.size(); ++k) {
-    taylor[k] = state.types[candidates[k].type].type->TaylorCubic(candidates[k].shape);
+    const Mold& mold = candidates[k];
+    entries.push_back({static_cast<int>(k), mold.shape});
+    const PanelType& type = *state.types[mold.type].type;
+    const int num_placement = type.num_placement_parameters();
+    if (num_placement == 0) continue;
+    const std::vector<double>& values = placement_values[mold.type];
+    for (int q = 0; q < kPlacementSamples; ++q) {
+      Eigen::VectorXd shape = mold.shape;
+      shape[shape.size() - num_placement] = values[(values.size() - 1) * q / (kPlacementSamples - 1)];
+      if (type.IsValidShape(shape)) entries.push_back({static_cast<int>(k), shape});
+    }
+  }
+  std::vector<PanelCubic> taylor(entries.size());
+  for (size_t e = 0; e < entries.size(); ++e) {
+    taylor[e] = state.types[candidates[entries[e].mold].type].type->TaylorCubic(entries[e].shape);
   }
   std::map<int, std::vector<int>> size_classes;  // class -> segments
   for (int i = 0; i < num_segments; ++i) {
@@ -118,14 +148,22 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   }
   const double radius = PanelPruningRadius(thresholds.divergence);
   std::vector<std::vector<PanelMoldMatch>> matches(num_segments);
+  std::vector<std::vector<Eigen::VectorXd>> match_shapes(num_segments);  // the entry's shape per match
   for (const auto& [size_class, segments] : size_classes) {
     const PanelMetricIndex index(taylor, std::pow(1.25, size_class));
     ParallelFor(state.num_threads, static_cast<int>(segments.size()), [&](int s) {
       const int i = segments[s];
       const std::vector<PanelMoldMatch> found = index.Query(representatives[i].cubic, radius);
       std::map<int, int> per_type;
-      for (const PanelMoldMatch& match : found) {  // sorted by distance
-        if (++per_type[candidates[match.mold].type] <= kMaxMatchesPerType) matches[i].push_back(match);
+      std::vector<char> seen(candidates.size(), 0);
+      for (PanelMoldMatch match : found) {  // sorted by distance; match.mold is an entry
+        const int entry = match.mold;
+        match.mold = entries[entry].mold;
+        if (seen[match.mold]) continue;  // a nearer entry of the same mold came first
+        seen[match.mold] = 1;
+        if (++per_type[candidates[match.mold].type] > kMaxMatchesPerType) continue;
+        matches[i].push_back(match);
+        match_shapes[i].push_back(entries[entry].shape);
       }
     });
   }
@@ -134,7 +172,8 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   std::vector<long long> pruned_pairs(num_segments, 0), registrations(num_segments, 0);
   ParallelFor(state.num_threads, num_segments, [&](int i) {
     const SegmentGeometry geometry = state.Geometry(i);
-    for (const PanelMoldMatch& match : matches[i]) {
+    for (size_t m = 0; m < matches[i].size(); ++m) {
+      const PanelMoldMatch& match = matches[i][m];
       const bool known = std::any_of(fits[i].begin(), fits[i].end(), [&](const Fit& f) { return f.mold == match.mold; });
       if (known) continue;
       ++pruned_pairs[i];
@@ -142,7 +181,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
       const PanelType& type = *state.types[mold.type].type;
       Fit fit;
       fit.mold = match.mold;
-      fit.placement.shape = mold.shape;
+      fit.placement.shape = match_shapes[i][m];
       fit.placement.frame = VariantFrame(representatives[i].frame, match.variant);
       PlacementMeasure measure = MeasurePlacement(type, fit.placement, geometry, state.weights);
       if (!MeetsThresholds(measure, thresholds)) {
