@@ -279,8 +279,12 @@ PanelMetricIndex::~PanelMetricIndex() = default;
 PanelMetricIndex::PanelMetricIndex(PanelMetricIndex&&) noexcept = default;
 PanelMetricIndex& PanelMetricIndex::operator=(PanelMetricIndex&&) noexcept = default;
 
-std::vector<PanelMoldMatch> PanelMetricIndex::Query(const PanelCubic& segment,
-                                                    double radius) const {
+std::vector<PanelMoldMatch> PanelMetricIndex::Query(const PanelCubic& segment, double radius) const {
+  return Query(segment, radius, 0);
+}
+
+std::vector<PanelMoldMatch> PanelMetricIndex::Query(const PanelCubic& segment, double radius,
+                                                    int max_molds) const {
   std::vector<PanelMoldMatch> out;
   if (!(radius >= 0) || !tree_->index) return out;
   PanelPoint q = EmbedCubic(segment, half_side_);
@@ -289,30 +293,36 @@ std::vector<PanelMoldMatch> PanelMetricIndex::Query(const PanelCubic& segment,
   std::vector<std::vector<size_t>> indices;
   std::vector<std::vector<double>> distances;
   const double radius2 = radius * radius;
-  flann::SearchParams params(-1, 0.0, /*sorted=*/false);
+  flann::SearchParams params(-1, 0.0, /*sorted=*/max_molds > 0);
+  // The nearest 8 max_molds variants contain the nearest max_molds molds (8 variants each).
+  if (max_molds > 0) params.max_neighbors = 8 * max_molds;
   // A radius of 0 still finds exact coincidences: FLANN's test is strict, hence the floor.
   const float search2 = static_cast<float>(
       std::max<double>(radius2 * (1 + kFlannRadiusSlack), std::numeric_limits<float>::min()));
   tree_->index->radiusSearch(query, indices, distances, search2, params);
-  std::vector<double> best(num_molds_, std::numeric_limits<double>::infinity());
-  std::vector<int> best_variant(num_molds_, 0);
+  // Best variant per mold among the hits (a sorted vector of the hits' molds keeps this
+  // proportional to the hits, not to the index size).
+  std::vector<PanelMoldMatch> hits;
+  hits.reserve(indices[0].size());
   for (size_t id : indices[0]) {
     const Eigen::Map<const PanelPoint> x(tree_->points.data() + 6 * id);
     // Recomputed in double: FLANN's distances went through its float radius test.
     const double d2 = (x - q).squaredNorm();
     if (d2 > radius2) continue;
-    const int mold = static_cast<int>(id / 8);
-    if (d2 < best[mold]) {
-      best[mold] = d2;
-      best_variant[mold] = static_cast<int>(id % 8);
-    }
+    hits.push_back({static_cast<int>(id / 8), d2, static_cast<int>(id % 8)});
   }
-  for (int m = 0; m < num_molds_; ++m) {
-    if (std::isfinite(best[m])) out.push_back({m, std::sqrt(best[m]), best_variant[m]});
+  std::sort(hits.begin(), hits.end(), [](const PanelMoldMatch& l, const PanelMoldMatch& r) {
+    if (l.mold != r.mold) return l.mold < r.mold;
+    return l.distance != r.distance ? l.distance < r.distance : l.variant < r.variant;
+  });
+  for (size_t k = 0; k < hits.size(); ++k) {
+    if (k > 0 && hits[k].mold == hits[k - 1].mold) continue;
+    out.push_back({hits[k].mold, std::sqrt(hits[k].distance), hits[k].variant});
   }
   std::sort(out.begin(), out.end(), [](const PanelMoldMatch& l, const PanelMoldMatch& r) {
     return l.distance != r.distance ? l.distance < r.distance : l.mold < r.mold;
   });
+  if (max_molds > 0 && static_cast<int>(out.size()) > max_molds) out.resize(max_molds);
   return out;
 }
 

@@ -26,10 +26,10 @@ struct Fit {
 
 // Nearest candidates of each panel type kept per segment after the range query: the 6D
 // distance estimates the registration error, so the closest ones are the ones worth
-// registering, and beyond a dozen the same molds repeat with tiny differences. The cap is per
+// registering, and beyond a few dozen the same molds repeat with tiny differences. The cap is per
 // type because fits of different types to similar segments are all near: a common cap let the
 // double-curved fits crowd out the cheap cylinders on a cylinder facade.
-constexpr int kMaxMatchesPerType = 12;
+constexpr int kMaxMatchesPerType = 32;
 // Pairs whose initial placement misses the thresholds by more than this factor are not
 // registered: registration moves a panel by a fraction of its error, not by several times it.
 constexpr double kRegistrationReach = 4.0;
@@ -137,9 +137,13 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
       if (type.IsValidShape(shape)) entries.push_back({static_cast<int>(k), shape});
     }
   }
-  std::vector<PanelCubic> taylor(entries.size());
+  // One index per panel type, so that each type's nearest candidates are found directly.
+  std::map<int, std::vector<int>> type_entries;  // type -> entries
+  std::map<int, std::vector<PanelCubic>> type_taylor;
   for (size_t e = 0; e < entries.size(); ++e) {
-    taylor[e] = state.types[candidates[entries[e].mold].type].type->TaylorCubic(entries[e].shape);
+    const int type = candidates[entries[e].mold].type;
+    type_entries[type].push_back(static_cast<int>(e));
+    type_taylor[type].push_back(state.types[type].type->TaylorCubic(entries[e].shape));
   }
   std::map<int, std::vector<int>> size_classes;  // class -> segments
   for (int i = 0; i < num_segments; ++i) {
@@ -150,22 +154,26 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   std::vector<std::vector<PanelMoldMatch>> matches(num_segments);
   std::vector<std::vector<Eigen::VectorXd>> match_shapes(num_segments);  // the entry's shape per match
   for (const auto& [size_class, segments] : size_classes) {
-    const PanelMetricIndex index(taylor, std::pow(1.25, size_class));
-    ParallelFor(state.num_threads, static_cast<int>(segments.size()), [&](int s) {
-      const int i = segments[s];
-      const std::vector<PanelMoldMatch> found = index.Query(representatives[i].cubic, radius);
-      std::map<int, int> per_type;
-      std::vector<char> seen(candidates.size(), 0);
-      for (PanelMoldMatch match : found) {  // sorted by distance; match.mold is an entry
-        const int entry = match.mold;
-        match.mold = entries[entry].mold;
-        if (seen[match.mold]) continue;  // a nearer entry of the same mold came first
-        seen[match.mold] = 1;
-        if (++per_type[candidates[match.mold].type] > kMaxMatchesPerType) continue;
-        matches[i].push_back(match);
-        match_shapes[i].push_back(entries[entry].shape);
-      }
-    });
+    for (const auto& [type, members] : type_entries) {
+      const PanelMetricIndex index(type_taylor[type], std::pow(1.25, size_class));
+      // Entries of one mold at several placement values count separately in the query.
+      const int per_mold = state.types[type].type->num_placement_parameters() > 0 ? 1 + kPlacementSamples : 1;
+      ParallelFor(state.num_threads, static_cast<int>(segments.size()), [&](int s) {
+        const int i = segments[s];
+        const std::vector<PanelMoldMatch> found =
+            index.Query(representatives[i].cubic, radius, kMaxMatchesPerType * per_mold);
+        std::vector<int> seen;
+        for (PanelMoldMatch match : found) {  // sorted by distance; match.mold indexes `members`
+          const int entry = members[match.mold];
+          match.mold = entries[entry].mold;
+          if (std::find(seen.begin(), seen.end(), match.mold) != seen.end()) continue;  // a nearer entry came first
+          if (static_cast<int>(seen.size()) >= kMaxMatchesPerType) break;
+          seen.push_back(match.mold);
+          matches[i].push_back(match);
+          match_shapes[i].push_back(entries[entry].shape);
+        }
+      });
+    }
   }
 
   // Local registration of the surviving pairs.

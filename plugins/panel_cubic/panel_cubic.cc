@@ -217,7 +217,7 @@ class CubicPanel final : public PanelType {
     }
     ceres::Solver::Options options;
     options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = 50;
+    options.max_num_iterations = 20;
     options.function_tolerance = 1e-12;
     options.parameter_tolerance = 1e-12;
     options.gradient_tolerance = 1e-16;

@@ -154,6 +154,10 @@ class PanelMetricIndex {
   /// segment's representative cubic, each once with its smallest distance, sorted by distance
   /// (ties by mold index). Equal to the brute-force scan with PanelDistance.
   std::vector<PanelMoldMatch> Query(const PanelCubic& segment, double radius) const;
+  /// The same, limited to the `max_molds` nearest molds (all of them for max_molds <= 0); the
+  /// tree search stops at the nearest 8 max_molds variants, so the cost does not grow with the
+  /// number of molds in range.
+  std::vector<PanelMoldMatch> Query(const PanelCubic& segment, double radius, int max_molds) const;
 
   int num_molds() const { return num_molds_; }
   double half_side() const { return half_side_; }
