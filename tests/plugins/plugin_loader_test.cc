@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "formwork/plugin_api.h"
 #include "formwork/plugin_loader.h"
 #include "formwork/version.h"
 
@@ -83,7 +84,9 @@ TEST(PluginLoader, WrongAbiVersion) {
   const PluginLoadReport report = LoadPlugins(registry, {Fake("abi")});
   ASSERT_EQ(report.failures.size(), 1u) << report.FailureSummary();
   EXPECT_EQ(report.failures[0].path, Canonical(Fake("abi/wrong_abi.so")));
-  EXPECT_TRUE(Contains(report.failures[0].problem, "ABI version 999")) << report.failures[0].problem;
+  // The fake module declares this engine's ABI version + 998 (tests/plugins/fake/fake_plugin.cc).
+  const std::string declared = "ABI version " + std::to_string(FORMWORK_PLUGIN_ABI_VERSION + 998u);
+  EXPECT_TRUE(Contains(report.failures[0].problem, declared)) << report.failures[0].problem;
   EXPECT_TRUE(report.modules.empty());
   EXPECT_EQ(registry.FindEnergyBlock("test.should_not_load"), nullptr);
 }
