@@ -25,16 +25,10 @@ namespace json_entry {
 
 using Json = nlohmann::json;
 
-/// Reads a JSON file; `what` names it in messages ("constraints file"). Throws formwork::Error
-/// for a missing or empty file, and for a syntax error with the line it is on (nlohmann only
-/// reports a byte offset).
-inline Json ReadJsonFile(const std::string& path, const char* what) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw Error(path, std::string("cannot open the ") + what);
-  std::ostringstream buffer;
-  buffer << stream.rdbuf();
-  const std::string text = buffer.str();
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(path, "the file is empty");
+/// Parses a JSON text read from `path`. Throws formwork::Error `empty_message` for a blank
+/// text, and for a syntax error with the line it is on (nlohmann only reports a byte offset).
+inline Json ParseJsonText(const std::string& text, const std::string& path, const char* empty_message = "the file is empty") {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(path, empty_message);
   try {
     return Json::parse(text);
   } catch (const Json::parse_error& e) {
@@ -45,6 +39,17 @@ inline Json ReadJsonFile(const std::string& path, const char* what) {
     throw Error(SourceLocation(path, line),
                 "invalid JSON: " + (colon == std::string::npos ? message : message.substr(colon + 2)));
   }
+}
+
+/// Reads a JSON file; `what` names it in messages ("constraints file"). Throws formwork::Error
+/// for a missing or empty file, and for a syntax error with the line it is on (nlohmann only
+/// reports a byte offset).
+inline Json ReadJsonFile(const std::string& path, const char* what) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw Error(path, std::string("cannot open the ") + what);
+  std::ostringstream buffer;
+  buffer << stream.rdbuf();
+  return ParseJsonText(buffer.str(), path);
 }
 
 // A JSON value together with its place in the document ("constraints[2].patch.sphere"), so

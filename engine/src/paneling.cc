@@ -135,6 +135,18 @@ void RefitCheapest(State& state, int segment, const PanelingThresholds& threshol
   }
 }
 
+// Adds `mold` to the depot and returns its index; a type without shape parameters has one mold
+// that every panel of the type shares (a plane needs no mold of its own).
+int AdoptMold(State& state, const Mold& mold) {
+  if (mold.shape.size() == 0) {
+    for (size_t k = 0; k < state.molds.size(); ++k) {
+      if (state.molds[k].type == mold.type) return static_cast<int>(k);
+    }
+  }
+  state.molds.push_back(mold);
+  return static_cast<int>(state.molds.size()) - 1;
+}
+
 // The initialization of 4.3.3: panels failing the target thresholds get a separate mold of the
 // cheapest type meeting the current ones. Returns how many were replaced.
 int Reinitialize(State& state, const PanelingThresholds& target, const PanelingThresholds& current) {
@@ -162,21 +174,9 @@ int Reinitialize(State& state, const PanelingThresholds& target, const PanelingT
   std::vector<Panel> new_panels(n);
   ParallelFor(state.num_threads, static_cast<int>(failing.size()),
               [&](int f) { RefitCheapest(state, failing[f], current, &new_molds, &new_panels); });
-  // Types without shape parameters share one mold.
   for (int i : failing) {
     if (new_molds[i].type < 0) continue;
-    int mold = -1;
-    if (new_molds[i].shape.size() == 0) {
-      for (size_t k = 0; k < state.molds.size(); ++k) {
-        if (state.molds[k].type == new_molds[i].type) mold = static_cast<int>(k);
-      }
-    }
-    if (mold < 0) {
-      mold = static_cast<int>(state.molds.size());
-      state.molds.push_back(new_molds[i]);
-    }
-    state.panels[i].mold = mold;
-    state.panels[i].placement = new_panels[i].placement;
+    state.panels[i] = {AdoptMold(state, new_molds[i]), new_panels[i].placement};
   }
   state.CompactMolds();
   return static_cast<int>(failing.size());
@@ -311,17 +311,7 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
     ParallelFor(state.num_threads, n, [&](int i) { RefitCheapest(state, i, target, &new_molds, &new_panels); });
     for (int i = 0; i < n; ++i) {
       if (new_molds[i].type < 0) throw Error(where, fmt::format("segment {}: no panel type can be fitted to it", i));
-      int mold = -1;
-      if (new_molds[i].shape.size() == 0) {
-        for (size_t k = 0; k < state.molds.size(); ++k) {
-          if (state.molds[k].type == new_molds[i].type) mold = static_cast<int>(k);
-        }
-      }
-      if (mold < 0) {
-        mold = static_cast<int>(state.molds.size());
-        state.molds.push_back(new_molds[i]);
-      }
-      state.panels[i] = {mold, new_panels[i].placement};
+      state.panels[i] = {AdoptMold(state, new_molds[i]), new_panels[i].placement};
     }
     PanelingStepReport step;
     step.stage = "greedy";

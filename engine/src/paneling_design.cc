@@ -139,22 +139,6 @@ std::string CostSetTypeNames(const PanelCostSet& set) {
   return JoinNames(names);
 }
 
-// Parses a JSON text, reporting a syntax error with its line (nlohmann gives a byte offset),
-// as json_entry::ReadJsonFile does for files.
-Json ParseJsonText(const std::string& text, const std::string& path) {
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(path, "the design is empty");
-  try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    const size_t offset = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
-    const std::string message = e.what();
-    const size_t colon = message.rfind(": ");
-    throw Error(SourceLocation(path, line),
-                "invalid JSON: " + (colon == std::string::npos ? message : message.substr(colon + 2)));
-  }
-}
-
 std::string ResolvePath(const Entry& entry, const fs::path& base) {
   const std::string value = entry.String();
   if (value.empty()) entry.Fail("the path is empty");
@@ -338,7 +322,7 @@ PanelingDesign ReadPanelingDesign(const std::string& path) {
 }
 
 PanelingDesign PanelingDesignFromJsonText(const std::string& json_text, const std::string& path) {
-  return DesignFromJson(ParseJsonText(json_text, path), path);
+  return DesignFromJson(json_entry::ParseJsonText(json_text, path, "the design is empty"), path);
 }
 
 }  // namespace formwork

@@ -79,7 +79,12 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
     }
     shapeless_mold[static_cast<int>(t)] = index;
   }
-  std::vector<std::vector<std::pair<int, Fit>>> new_fits(num_segments);  // (type, fit)
+  struct NewFit {
+    int type;
+    Fit fit;
+    bool meets;  // within the thresholds on the segment it was fitted to
+  };
+  std::vector<std::vector<NewFit>> new_fits(num_segments);
   ParallelFor(state.num_threads, num_segments, [&](int i) {
     for (size_t t = 0; t < state.types.size(); ++t) {
       if (!state.types[t].allowed) continue;
@@ -88,13 +93,11 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
       if (!FitNewMold(state, static_cast<int>(t), i, &fit.placement, &measure)) continue;
       fit.max_divergence = measure.max_divergence;
       // Kept as a candidate even when it misses the thresholds here: it may suit others.
-      fit.mold = MeetsThresholds(measure, thresholds) ? 1 : 0;
-      new_fits[i].push_back({static_cast<int>(t), fit});
+      new_fits[i].push_back({static_cast<int>(t), fit, MeetsThresholds(measure, thresholds)});
     }
   });
   for (int i = 0; i < num_segments; ++i) {
-    for (auto& [type, fit] : new_fits[i]) {
-      const bool meets = fit.mold == 1;
+    for (auto& [type, fit, meets] : new_fits[i]) {
       auto shapeless = shapeless_mold.find(type);
       if (shapeless != shapeless_mold.end()) {
         fit.mold = shapeless->second;
