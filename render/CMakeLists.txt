@@ -19,7 +19,7 @@ find_package(VTK 9.1 REQUIRED GLOBAL COMPONENTS
   IOImage)                 # vtkPNGWriter
 find_package(X11 REQUIRED)  # the display check before VTK opens a window
 
-add_library(formwork_render STATIC src/curvature_plots.cc src/paneling_plots.cc src/display.cc)
+add_library(formwork_render STATIC src/curvature_plots.cc src/paneling_plots.cc src/window_png.cc src/display.cc)
 target_include_directories(formwork_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(formwork_render PUBLIC formwork_engine PRIVATE ${VTK_LIBRARIES} X11::X11)
 target_compile_options(formwork_render PRIVATE -Wall -Wextra)

@@ -38,6 +38,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include "display_connection.h"
+#include "window_png.h"
 #include "formwork/curvature_field.h"
 #include "formwork/error.h"
 #include "formwork/geometry.h"
@@ -47,46 +48,6 @@ namespace formwork::render {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Checks the output folder before any rendering work, so a bad path fails fast.
-void RequireWritableTarget(const std::string& path) {
-  const fs::path target(path);
-  const fs::path directory = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code error;
-  if (!fs::is_directory(directory, error)) {
-    throw Error(path, fmt::format("the folder '{}' does not exist", directory.string()));
-  }
-}
-
-// Renders `window` and writes its frame as an RGB PNG to a temporary file next to `path`,
-// renamed into place at the end so `path` is never half-written.
-void WriteWindowPng(vtkRenderWindow* window, const std::string& path) {
-  window->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();  // the back buffer holds the frame just rendered offscreen
-  grab->Update();
-  const fs::path target(path);
-  const fs::path directory = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  static std::atomic<int> counter{0};
-  const fs::path temporary = directory / fmt::format(".{}.tmp-{}-{}.png", target.stem().string(),
-                                                     ::getpid(), counter++);
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(temporary.string().c_str());
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->Write();
-  std::error_code error;
-  if (writer->GetErrorCode() != 0 || !fs::exists(temporary, error)) {
-    fs::remove(temporary, error);
-    throw Error(path, "cannot write the PNG file");
-  }
-  fs::rename(temporary, target, error);
-  if (error) {
-    fs::remove(temporary, error);
-    throw Error(path, "cannot move the written file into place: " + error.message());
-  }
-}
 
 vtkSmartPointer<vtkPolyData> PolyDataWithScalars(const Mesh& mesh, const Eigen::VectorXd& values) {
   // The GUI's MeshToPolyData lives in a Qt library; this copy keeps formwork_render Qt-free.
