@@ -7,14 +7,16 @@
 # counts, and the whole process under /usr/bin/time. Target on 2 cores: 8,000 panels in
 # <= 15 minutes (the thesis: 430 minutes for 8,385 panels on a Core 2 Duo).
 #
-# usage: bench/run_paneling_bench.sh [BUILD_DIR] [SIZES] [MODE]
-#   (defaults: build next to this dir, "2 1.1 0.55", full)
+# usage: [CASE=hypar|torus|canopy|...] bench/run_paneling_bench.sh [BUILD_DIR] [SIZES] [MODE]
+#   (defaults: hypar, build next to this dir, "2 1.1 0.55", full). CASE=torus: the torus
+#   pavilion (R = 30 m, r = 12 m), 1,786 panels at 2 m and 7,144 at 1 m.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${1:-$ROOT/build}
 SIZES=${2:-2 1.1 0.55}
 MODE=${3:-full}
+CASE=${CASE:-hypar}
 PYTHON=${PYTHON:-/usr/bin/python3.11}
 OUT=${OUT:-/tmp/formwork-paneling-bench}
 FORMWORK=$BUILD/bin/formwork
@@ -23,11 +25,11 @@ mkdir -p "$OUT"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 echo "load average before the runs: $(cut -d' ' -f1-3 /proc/loadavg)"
 for size in $SIZES; do
-  case_dir=$OUT/hypar-$size
-  "$PYTHON" "$ROOT/scripts/make_panel_design.py" hypar --panel-size "$size" --out "$case_dir" --force > /dev/null
+  case_dir=$OUT/$CASE-$size
+  "$PYTHON" "$ROOT/scripts/make_panel_design.py" "$CASE" --panel-size "$size" --out "$case_dir" --force > /dev/null
   rm -rf "$case_dir/out-$MODE"
-  /usr/bin/time -f "panel size $size m, mode $MODE: whole process %e s wall, %U s user, %M KB max RSS" \
-    "$FORMWORK" panel "$case_dir/hypar.json" --out "$case_dir/out-$MODE" --mode "$MODE" --no-render -q > /dev/null
+  /usr/bin/time -f "$CASE, panel size $size m, mode $MODE: whole process %e s wall, %U s user, %M KB max RSS" \
+    "$FORMWORK" panel "$case_dir/$CASE.json" --out "$case_dir/out-$MODE" --mode "$MODE" --no-render -q > /dev/null
   "$PYTHON" - "$case_dir/out-$MODE/report.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
