@@ -259,7 +259,7 @@ void Register(PluginRegistrar& registrar) {
   cost.minimum = 0.0;
   cost.tooltip =
       "Relative cost of one new mold (plane 1 < cylinder 2 < paraboloid 3 < torus 4 < cubic 5); "
-      "placeholder until the cost sets of the design file are wired in.";
+      "the type's own default: paneling prices molds and panels by the design's cost set.";
   descriptor.parameters.push_back(cost);
   descriptor.create = [](const ParameterValues& values) -> std::unique_ptr<PanelType> {
     return std::make_unique<ParaboloidPanel>(GetDouble(values, "mold_cost"));
