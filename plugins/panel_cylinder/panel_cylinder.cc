@@ -112,27 +112,15 @@ class CylinderPanel final : public PanelType {
       problem.AddResidualBlock(cost, nullptr, w, t, &radius);
     }
     problem.SetParameterLowerBound(&radius, 0, 1e-9 * extent);
-    ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = 50;
-    options.function_tolerance = 1e-12;
-    options.parameter_tolerance = 1e-12;
-    options.gradient_tolerance = 1e-16;
-    options.logging_type = ceres::SILENT;
+    const ceres::Solver::Options options = PanelFitSolverOptions(50);
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     if (!std::isfinite(radius) || radius <= 0) throw Error(kId, "the fit diverged");
 
-    Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();
-    const Eigen::Vector3d w_vector(w[0], w[1], w[2]);
-    if (w_vector.norm() > 0) {
-      increment.linear() = Eigen::AngleAxisd(w_vector.norm(), w_vector.normalized()).toRotationMatrix();
-    }
-    increment.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
 
     PanelFit fit;
     fit.shape = Eigen::VectorXd::Constant(1, radius);
-    fit.frame = initial * increment;
+    fit.frame = ApplyFrameIncrement(initial, w, t);
     // Re-centre the frame along the axis at the points' mean, so the frame origin lies on the
     // panel (the axis direction is free).
     const Eigen::Isometry3d to_canonical = fit.frame.inverse();
@@ -179,15 +167,7 @@ void Register(PluginRegistrar& registrar) {
       "Cylindrical panels (thesis chapter 4): canonical cylinder of radius R (shape [R]) with "
       "its axis along y through (0, 0, R), tangent to z = 0 at the origin; fitted from the "
       "segment's principal cubic (R = 1/(2a)) and refined by Gauss-Newton on the distances.";
-  ParameterSpec cost;
-  cost.name = "mold_cost";
-  cost.type = ParameterType::kDouble;
-  cost.default_value = 2.0;
-  cost.minimum = 0.0;
-  cost.tooltip =
-      "Relative cost of one new mold (plane 1 < cylinder 2 < paraboloid 3 < torus 4 < cubic 5); "
-      "the type's own default: paneling prices molds and panels by the design's cost set.";
-  descriptor.parameters.push_back(cost);
+  descriptor.parameters.push_back(MoldCostParameter(2.0));
   descriptor.create = [](const ParameterValues& values) -> std::unique_ptr<PanelType> {
     return std::make_unique<CylinderPanel>(GetDouble(values, "mold_cost"));
   };

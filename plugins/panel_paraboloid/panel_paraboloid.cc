@@ -185,24 +185,12 @@ class ParaboloidPanel final : public PanelType {
           new ParaboloidResidual{to_initial * Eigen::Vector3d(points.row(i).transpose())});
       problem.AddResidualBlock(cost, nullptr, w, t, shape);
     }
-    ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = 50;
-    options.function_tolerance = 1e-12;
-    options.parameter_tolerance = 1e-12;
-    options.gradient_tolerance = 1e-16;
-    options.logging_type = ceres::SILENT;
+    const ceres::Solver::Options options = PanelFitSolverOptions(50);
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     if (!std::isfinite(shape[0]) || !std::isfinite(shape[1])) throw Error(kId, "the fit diverged");
 
-    Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();
-    const Eigen::Vector3d w_vector(w[0], w[1], w[2]);
-    if (w_vector.norm() > 0) {
-      increment.linear() = Eigen::AngleAxisd(w_vector.norm(), w_vector.normalized()).toRotationMatrix();
-    }
-    increment.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
-    Eigen::Isometry3d frame = initial * increment;
+    Eigen::Isometry3d frame = ApplyFrameIncrement(initial, w, t);
 
     // Canonical representative a >= |b|: turn about z by 90 degrees to swap (a, b), about x by
     // 180 degrees to negate both.
@@ -252,15 +240,7 @@ void Register(PluginRegistrar& registrar) {
       "Paraboloid panels (thesis chapter 4): canonical surface z = a x^2 + b y^2 (shape [a, b], "
       "fits return a >= |b|); fitted from the segment's principal cubic and refined by "
       "Gauss-Newton on the exact point-to-surface distances.";
-  ParameterSpec cost;
-  cost.name = "mold_cost";
-  cost.type = ParameterType::kDouble;
-  cost.default_value = 3.0;
-  cost.minimum = 0.0;
-  cost.tooltip =
-      "Relative cost of one new mold (plane 1 < cylinder 2 < paraboloid 3 < torus 4 < cubic 5); "
-      "the type's own default: paneling prices molds and panels by the design's cost set.";
-  descriptor.parameters.push_back(cost);
+  descriptor.parameters.push_back(MoldCostParameter(3.0));
   descriptor.create = [](const ParameterValues& values) -> std::unique_ptr<PanelType> {
     return std::make_unique<ParaboloidPanel>(GetDouble(values, "mold_cost"));
   };

@@ -146,26 +146,14 @@ class TorusPanel final : public PanelType {
     }
     problem.SetParameterLowerBound(shape, 0, 1e-9 * extent);
     problem.SetParameterLowerBound(shape, 1, 1e-9 * extent);
-    ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = 50;
-    options.function_tolerance = 1e-12;
-    options.parameter_tolerance = 1e-12;
-    options.gradient_tolerance = 1e-16;
-    options.logging_type = ceres::SILENT;
+    const ceres::Solver::Options options = PanelFitSolverOptions(50);
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     if (!std::isfinite(shape[0]) || !std::isfinite(shape[1]) || !std::isfinite(shape[2])) {
       throw Error(kId, "the fit diverged");
     }
 
-    Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();
-    const Eigen::Vector3d w_vector(w[0], w[1], w[2]);
-    if (w_vector.norm() > 0) {
-      increment.linear() = Eigen::AngleAxisd(w_vector.norm(), w_vector.normalized()).toRotationMatrix();
-    }
-    increment.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
-    Eigen::Isometry3d frame = initial * increment;
+    Eigen::Isometry3d frame = ApplyFrameIncrement(initial, w, t);
     sigma = std::remainder(shape[2], 2.0 * M_PI);
     if (sigma < 0) {
       frame.rotate(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
@@ -211,15 +199,7 @@ void Register(PluginRegistrar& registrar) {
       "parallel radius and the angle of the panel centre on the meridian, in the frame of "
       "TorusCubic; fitted from the segment's principal cubic and refined by Gauss-Newton on the "
       "exact point-to-surface distances.";
-  ParameterSpec cost;
-  cost.name = "mold_cost";
-  cost.type = ParameterType::kDouble;
-  cost.default_value = 4.0;
-  cost.minimum = 0.0;
-  cost.tooltip =
-      "Relative cost of one new mold (plane 1 < cylinder 2 < paraboloid 3 < torus 4 < cubic 5); "
-      "the type's own default: paneling prices molds and panels by the design's cost set.";
-  descriptor.parameters.push_back(cost);
+  descriptor.parameters.push_back(MoldCostParameter(4.0));
   descriptor.create = [](const ParameterValues& values) -> std::unique_ptr<PanelType> {
     return std::make_unique<TorusPanel>(GetDouble(values, "mold_cost"));
   };

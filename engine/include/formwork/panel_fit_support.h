@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Helpers for panel type plugins (panel_type.h): the checks and the principal-component start
-// that every PanelType::Fit begins with.
+// that every PanelType::Fit begins with, the Ceres settings and frame increment of the
+// refinement that follows it, and the declared mold_cost parameter.
 #pragma once
 
 #include <limits>
@@ -8,8 +9,11 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <ceres/solver.h>
 
 #include "formwork/error.h"
+#include "formwork/parameter.h"
 
 namespace formwork {
 
@@ -47,6 +51,44 @@ inline PanelFitStart StartPanelFit(const Eigen::Matrix<double, Eigen::Dynamic, 3
     throw Error(id, "all " + std::to_string(n) + " points are collinear; " + panel + " needs points spanning an area");
   }
   return start;
+}
+
+/// Ceres settings of the refinement in PanelType::Fit: dense QR (a handful of unknowns), silent,
+/// tolerances 1e-12 (the fits are exact to rounding on exact data within a few iterations).
+inline ceres::Solver::Options PanelFitSolverOptions(int max_iterations) {
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = max_iterations;
+  options.function_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-12;
+  options.gradient_tolerance = 1e-16;
+  options.logging_type = ceres::SILENT;
+  return options;
+}
+
+/// `initial` followed by the increment the refinement solved for: rotation by the angle-axis
+/// vector `w`, then translation `t` (both in the initial frame's coordinates).
+inline Eigen::Isometry3d ApplyFrameIncrement(const Eigen::Isometry3d& initial, const double* w, const double* t) {
+  Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d w_vector(w[0], w[1], w[2]);
+  if (w_vector.norm() > 0) {
+    increment.linear() = Eigen::AngleAxisd(w_vector.norm(), w_vector.normalized()).toRotationMatrix();
+  }
+  increment.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+  return initial * increment;
+}
+
+/// The `mold_cost` parameter every curved panel type declares, with the type's default.
+inline ParameterSpec MoldCostParameter(double default_cost) {
+  ParameterSpec cost;
+  cost.name = "mold_cost";
+  cost.type = ParameterType::kDouble;
+  cost.default_value = default_cost;
+  cost.minimum = 0.0;
+  cost.tooltip =
+      "Relative cost of one new mold (plane 1 < cylinder 2 < paraboloid 3 < torus 4 < cubic 5); "
+      "the type's own default: paneling prices molds and panels by the design's cost set.";
+  return cost;
 }
 
 }  // namespace formwork
