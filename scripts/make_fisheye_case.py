@@ -15,9 +15,10 @@ from formwork import lens as lenses
 BUILDING = pathlib.Path("/usr/share/doc/opencv-doc/examples/data/building.jpg")
 
 
-def main():
-    out = pathlib.Path(sys.argv[1])
-    max_edge = float(sys.argv[2]) if len(sys.argv) > 2 else 20.0
+def write_case(out, max_edge=20.0):
+    """Writes OUT/fisheye.png and OUT/fisheye.json; returns what it wrote (paths, size, the lens
+    and the number of curves). resources/sessions/photo_straighten.py imports this."""
+    out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     width = 1000
     if BUILDING.exists():
@@ -38,7 +39,17 @@ def main():
     constraints = {"mesh": {"max_edge_px": max_edge},
                    "constraints": [{"type": "straight", "polyline": c.tolist()} for c in curves]}
     (out / "fisheye.json").write_text(json.dumps(constraints))
-    print(f"wrote {out / 'fisheye.png'} ({width}x{height}) and {out / 'fisheye.json'} ({len(curves)} curves)")
+    return {"photo": str(out / "fisheye.png"), "constraints": str(out / "fisheye.json"),
+            "source": str(BUILDING) if BUILDING.exists() else "chessboard", "width": width, "height": height,
+            "lens": lens, "curves": len(curves), "max_edge_px": max_edge}
+
+
+def main():
+    out = pathlib.Path(sys.argv[1])
+    max_edge = float(sys.argv[2]) if len(sys.argv) > 2 else 20.0
+    case = write_case(out, max_edge)
+    print(f"wrote {case['photo']} ({case['width']}x{case['height']}) and {case['constraints']} "
+          f"({case['curves']} curves)")
 
 
 if __name__ == "__main__":
