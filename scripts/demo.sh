@@ -4,7 +4,8 @@
 # the default data (meshes from Debian's libcgal-demo): report on the bunny, list the plugins,
 # render the bunny to out/bunny00.png, and deform the fandisk (thesis Fig. 3.13: the normal
 # curvature along a section doubled) into out/fandisk_bend.off with its report and a render, and
-# straighten a fisheye photo (out/fisheye/corrected.png).
+# straighten a fisheye photo (out/fisheye/corrected.png), panel a roof, and run the example
+# scripts of resources/sessions/ into out/examples/ with a summary table.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FORMWORK_BUILD_DIR:-$root/build}"
@@ -43,3 +44,14 @@ echo "== formwork panel: hyperbolic-paraboloid roof (scripts/make_panel_design.p
 xvfb-run -a -s '-screen 0 1280x800x24' "$build/bin/formwork" panel "$out/hypar/hypar.json" \
   --out "$out/hypar/result" --overwrite --quiet
 echo "wrote $out/hypar/result/report.json, panels.obj, panels.png and mold_reuse.png"
+# The example scripts of resources/sessions/ (vase rim length, fandisk bend, bunny curvature
+# clamp, photo straightening, hypar paneling, a batch over meshes), each into its subfolder of
+# out/examples/, with the summary table (also out/examples/summary.json and summary.md).
+# Through `formwork run` (the embedded interpreter) when this build has it.
+echo "== example scripts (resources/sessions/run_all.py) into $out/examples"
+if "$build/bin/formwork" run --help > /dev/null 2>&1; then
+  examples=("$build/bin/formwork" run "$root/resources/sessions/run_all.py" --formwork "$build/bin/formwork")
+else
+  examples=(env PYTHONPATH="$build/python" /usr/bin/python3.11 "$root/resources/sessions/run_all.py")
+fi
+xvfb-run -a -s '-screen 0 1280x800x24' "${examples[@]}" --out "$out/examples"
