@@ -4,6 +4,8 @@
 #pragma once
 
 #include <functional>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -25,5 +27,13 @@ Runner AddDeformCommand(CLI::App& app);
 Runner AddCurvatureCommand(CLI::App& app);
 Runner AddImageCommand(CLI::App& app);
 Runner AddPanelCommand(CLI::App& app);
+/// `formwork run SCRIPT [ARGS...]`; `script_args` are the ARGS, cut off argv before parsing
+/// (RunCommandArgumentCount), since CLI11 would still parse options such as --help among them.
+Runner AddRunCommand(CLI::App& app, std::vector<std::string> script_args);
+
+/// How many leading entries of argv CLI11 should parse: all of them, except for `formwork
+/// [--flags] run [--flags] SCRIPT ARGS...`, where it stops after SCRIPT (or after the entry that
+/// follows a `--`), so the script gets ARGS untouched.
+int RunCommandArgumentCount(int argc, const char* const* argv);
 
 }  // namespace formwork::cli

@@ -3,6 +3,8 @@
 // reaches the user as one line on stderr with a non-zero exit code.
 #include <iostream>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "formwork/error.h"
@@ -21,9 +23,11 @@ int main(int argc, char** argv) {
   add(AddCurvatureCommand(app));
   add(AddImageCommand(app));
   add(AddPanelCommand(app));
+  const int parsed = RunCommandArgumentCount(argc, argv);
+  add(AddRunCommand(app, std::vector<std::string>(argv + parsed, argv + argc)));
 
   try {
-    app.parse(argc, argv);
+    app.parse(parsed, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

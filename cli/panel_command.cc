@@ -12,11 +12,11 @@
 #include <fmt/format.h>
 
 #include "commands.h"
-#include "output_files.h"
 #include "formwork/error.h"
 #include "formwork/paneling.h"
 #include "formwork/paneling_design.h"
 #include "formwork/paneling_output.h"
+#include "formwork/paneling_output_folder.h"
 #include "formwork/plugin_loader.h"
 #ifdef FORMWORK_HAVE_RENDER
 #include "formwork/render/curvature_plots.h"  // RequireDisplay
@@ -100,25 +100,14 @@ Runner AddPanelCommand(CLI::App& app) {
   command->add_flag("--quiet,-q", options->quiet, "No per-step progress on stderr");
   command->add_flag("--overwrite", options->overwrite, "Replace existing output files in the folder");
   return [options]() {
-    namespace fs = std::filesystem;
     const PanelingMode mode = ParsePanelingMode(options->mode, "--mode");
-    const fs::path out(options->out);
-    std::error_code error;
-    if (fs::exists(out, error) && !fs::is_directory(out, error)) {
-      throw Error("--out " + options->out, "is a file, not a folder");
-    }
-    const std::string report_path = (out / "report.json").string();
-    const std::string obj_path = (out / "panels.obj").string();
-    const std::string mtl_path = (out / "panels.mtl").string();
-    std::string panels_png = (out / "panels.png").string();
-    std::string reuse_png = (out / "mold_reuse.png").string();
     bool render = !options->no_render;
 #ifdef FORMWORK_HAVE_RENDER
     // Before the (long) run: without a display the renders are skipped, with a note, since the
     // user did not ask for them by name.
     if (render) {
       try {
-        render::RequireDisplay("--out " + panels_png);
+        render::RequireDisplay("--out " + PanelingOutputFilesIn(options->out, true).panels_png);
       } catch (const Error& e) {
         std::cerr << "formwork panel: note: not rendering (" << e.problem() << "; or pass --no-render)\n";
         render = false;
@@ -127,40 +116,26 @@ Runner AddPanelCommand(CLI::App& app) {
 #else
     render = false;
 #endif
-    if (!render) panels_png.clear(), reuse_png.clear();
-    CheckOutputs({{"--out", report_path}, {"--out", obj_path}, {"--out", mtl_path}, {"--out", panels_png},
-                  {"--out", reuse_png}},
-                 {{"design file", options->design}}, options->overwrite);
-
+    const PanelingOutputFiles files = PanelingOutputFilesIn(options->out, render);
     const PanelingDesign design = ReadPanelingDesign(options->design);
-    fs::create_directories(out, error);
-    if (error) throw Error("--out " + options->out, "cannot create the folder: " + error.message());
+    PreparePanelingOutputFolder(files, options->design, options->overwrite, "--out", "pass --overwrite");
     PanelingOptions paneling;
     paneling.mode = mode;
     paneling.num_threads = options->threads;
     if (!options->quiet) paneling.progress = PanelingProgressPrinter();
     const PanelingResult result = RunPaneling(design, GlobalPluginRegistry(), paneling);
 
-    nlohmann::json report = PanelingReportJson(result, design);
-    report["mode"] = PanelingModeName(mode);
-    WriteReportFile(report_path, report);
-    WritePanelsObj(result, GlobalPluginRegistry(), obj_path);
+    const nlohmann::json report = WritePanelingOutputFiles(files, result, design, mode, GlobalPluginRegistry());
 #ifdef FORMWORK_HAVE_RENDER
-    if (render) {
-      render::PanelsRenderOptions panel_options;
-      panel_options.title = fmt::format("{} panels, {} molds, cost {:.6g}", result.panels.size(),
-                                        result.molds.size(), result.cost);
-      render::RenderPanels(result, GlobalPluginRegistry(), panels_png, panel_options);
-      render::RenderMoldReuseHistogram(result, reuse_png);
-    }
+    if (render) render::RenderPanelingPlots(result, GlobalPluginRegistry(), files.panels_png, files.mold_reuse_png);
 #endif
     if (options->json) {
       std::cout << report.dump(2) << "\n";
     } else {
       std::cout << Summary(report, options->mode);
-      std::cout << "wrote " << report_path << ", " << obj_path << " (+ " << fs::path(mtl_path).filename().string()
-                << ")";
-      if (render) std::cout << ", " << panels_png << ", " << reuse_png;
+      std::cout << "wrote " << files.report << ", " << files.panels_obj << " (+ "
+                << std::filesystem::path(files.panels_mtl).filename().string() << ")";
+      if (render) std::cout << ", " << files.panels_png << ", " << files.mold_reuse_png;
       std::cout << "\n";
     }
     return kExitOk;

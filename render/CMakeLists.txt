@@ -23,6 +23,8 @@ add_library(formwork_render STATIC src/curvature_plots.cc src/paneling_plots.cc 
 target_include_directories(formwork_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(formwork_render PUBLIC formwork_engine PRIVATE ${VTK_LIBRARIES} X11::X11)
 target_compile_options(formwork_render PRIVATE -Wall -Wextra)
+# Linked into the Python extension (a shared module) as well as into executables.
+set_target_properties(formwork_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Registers the OpenGL2, FreeType and context-device factory overrides in this library's own
 # translation units, so whatever links it (the CLI, tests) gets working VTK objects.
 vtk_module_autoinit(TARGETS formwork_render MODULES ${VTK_LIBRARIES})

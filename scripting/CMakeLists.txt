@@ -12,6 +12,11 @@ file(GLOB FORMWORK_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 pybind11_add_module(_formwork MODULE ${FORMWORK_PYTHON_SOURCES})
 target_link_libraries(_formwork PRIVATE formwork_engine)
 target_compile_options(_formwork PRIVATE -Wall -Wextra)
+# formwork.render_mesh, render_histogram and panel(out=...)'s PNGs: the VTK plots, when built.
+if(TARGET formwork_render)
+  target_link_libraries(_formwork PRIVATE formwork_render)
+  target_compile_definitions(_formwork PRIVATE FORMWORK_HAVE_RENDER)
+endif()
 # The extension sits in <build>/python/formwork and the engine in <build>/lib; installed, the
 # package sits in <prefix>/lib/python3.x/site-packages/formwork, three levels below lib.
 set_target_properties(_formwork PROPERTIES
@@ -38,3 +43,6 @@ add_dependencies(_formwork formwork_python_package)
 
 install(TARGETS _formwork LIBRARY DESTINATION ${FORMWORK_PYTHON_INSTALL_DIR})
 install(FILES ${FORMWORK_PYTHON_FILES} DESTINATION ${FORMWORK_PYTHON_INSTALL_DIR})
+
+# The embedded interpreter of `formwork run` and the GUI's console.
+add_subdirectory(embed)

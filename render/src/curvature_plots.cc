@@ -110,9 +110,39 @@ double SymmetricColourRange(const Eigen::VectorXd& values, const std::vector<boo
   return range > 0 ? range : 1.0;
 }
 
+std::pair<double, double> SequentialColourRange(const Eigen::VectorXd& values, const std::vector<bool>& mask,
+                                                double percentile) {
+  std::vector<double> finite;
+  finite.reserve(values.size());
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    if ((mask.empty() || mask[i]) && std::isfinite(values[i])) finite.push_back(values[i]);
+  }
+  if (finite.empty()) return {0.0, 1.0};
+  const double p = std::clamp(percentile, 0.0, 50.0);
+  double low = Percentile(finite, p), high = Percentile(finite, 100 - p);
+  if (!(low < high)) {
+    low = *std::min_element(finite.begin(), finite.end());
+    high = *std::max_element(finite.begin(), finite.end());
+  }
+  if (!(low < high)) low -= 0.5, high += 0.5;
+  return {low, high};
+}
+
+std::pair<double, double> ScalarFieldColourRange(const Eigen::VectorXd& values,
+                                                 const ScalarFieldRenderOptions& options) {
+  if (options.colour_map == ScalarColourMap::kSequential) {
+    if (options.range_min < options.range_max) return {options.range_min, options.range_max};
+    return SequentialColourRange(values, options.mask, 100 - options.range_percentile);
+  }
+  const double range = options.range > 0 ? options.range
+                                         : SymmetricColourRange(values, options.mask, options.range_percentile);
+  return {-range, range};
+}
+
 double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const std::string& path,
                          const ScalarFieldRenderOptions& options) {
-  if (values.size() != mesh.num_vertices()) {
+  const bool shaded = values.size() == 0;
+  if (!shaded && values.size() != mesh.num_vertices()) {
     throw Error(path, fmt::format("{} values for a mesh of {} vertices", values.size(),
                                   mesh.num_vertices()));
   }
@@ -121,24 +151,35 @@ double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const 
   }
   RequireWritableTarget(path);
   void* const display = SharedDisplayConnection(path);
-  const double range = options.range > 0
-                           ? options.range
-                           : SymmetricColourRange(values, options.mask, options.range_percentile);
+  const auto [low, high] = shaded ? std::pair<double, double>(0, 0) : ScalarFieldColourRange(values, options);
 
-  // Moreland's cool-to-warm diverging map, interpolated in its diverging (Msh) space so the
-  // neutral grey sits exactly at 0 and both halves have the same perceived contrast.
   vtkNew<vtkColorTransferFunction> colours;
-  colours->SetColorSpaceToDiverging();
-  colours->AddRGBPoint(-range, 0.230, 0.299, 0.754);
-  colours->AddRGBPoint(range, 0.706, 0.016, 0.150);
+  if (options.colour_map == ScalarColourMap::kSequential) {
+    // viridis (van der Walt and Smith), sampled at nine points: interpolating them in RGB stays
+    // within a few percent of the full table.
+    static const double kViridis[9][3] = {
+        {0.267, 0.005, 0.329}, {0.279, 0.175, 0.483}, {0.230, 0.322, 0.546},
+        {0.173, 0.449, 0.558}, {0.128, 0.567, 0.551}, {0.158, 0.684, 0.502},
+        {0.369, 0.789, 0.383}, {0.678, 0.864, 0.190}, {0.993, 0.906, 0.144}};
+    for (int i = 0; i < 9; ++i) {
+      colours->AddRGBPoint(low + (high - low) * i / 8.0, kViridis[i][0], kViridis[i][1], kViridis[i][2]);
+    }
+  } else {
+    // Moreland's cool-to-warm diverging map, interpolated in its diverging (Msh) space so the
+    // neutral grey sits exactly at 0 and both halves have the same perceived contrast.
+    colours->SetColorSpaceToDiverging();
+    colours->AddRGBPoint(low, 0.230, 0.299, 0.754);
+    colours->AddRGBPoint(high, 0.706, 0.016, 0.150);
+  }
   colours->ClampingOn();
 
   vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(PolyDataWithScalars(mesh, values));
+  mapper->SetInputData(
+      PolyDataWithScalars(mesh, shaded ? Eigen::VectorXd(Eigen::VectorXd::Zero(mesh.num_vertices())) : values));
   mapper->SetLookupTable(colours);
-  mapper->SetScalarRange(-range, range);
+  mapper->SetScalarRange(low, high);
   mapper->SetScalarModeToUsePointData();
-  mapper->ScalarVisibilityOn();
+  mapper->SetScalarVisibility(shaded ? 0 : 1);
   // Interpolating the scalar (not the colour) keeps the diverging map's colours inside faces.
   mapper->InterpolateScalarsBeforeMappingOn();
   vtkNew<vtkActor> actor;
@@ -149,6 +190,7 @@ double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const 
   // colour is the data.
   actor->GetProperty()->SetAmbient(0.3);
   actor->GetProperty()->SetDiffuse(0.7);
+  if (shaded) actor->GetProperty()->SetColor(0.85, 0.80, 0.70);
 
   vtkNew<vtkScalarBarActor> legend;
   legend->SetLookupTable(colours);
@@ -167,7 +209,7 @@ double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const 
   vtkNew<vtkRenderer> renderer;
   renderer->AddActor(actor);
   renderer->SetBackground(1.0, 1.0, 1.0);
-  renderer->SetViewport(0.0, 0.0, 0.84, 1.0);
+  renderer->SetViewport(0.0, 0.0, shaded ? 1.0 : 0.84, 1.0);
   vtkNew<vtkRenderer> legend_renderer;
   legend_renderer->AddActor2D(legend);
   legend_renderer->SetBackground(1.0, 1.0, 1.0);
@@ -186,9 +228,9 @@ double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const 
   window->SetOffScreenRendering(1);
   window->SetSize(options.width, options.height);
   window->AddRenderer(renderer);
-  window->AddRenderer(legend_renderer);
+  if (!shaded) window->AddRenderer(legend_renderer);
   WriteWindowPng(window, path);
-  return range;
+  return high;
 }
 
 long Histogram::total() const {

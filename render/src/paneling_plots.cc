@@ -358,4 +358,13 @@ void RenderMoldReuseHistogram(const PanelingResult& result, const std::string& p
   WriteWindowPng(window, path);
 }
 
+void RenderPanelingPlots(const PanelingResult& result, const PluginRegistry& registry,
+                         const std::string& panels_png, const std::string& mold_reuse_png) {
+  PanelsRenderOptions options;
+  options.title = fmt::format("{} panels, {} molds, cost {:.6g}", result.panels.size(), result.molds.size(),
+                              result.cost);
+  RenderPanels(result, registry, panels_png, options);
+  RenderMoldReuseHistogram(result, mold_reuse_png);
+}
+
 }  // namespace formwork::render

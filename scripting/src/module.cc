@@ -24,4 +24,5 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindImage(m);
   fp::BindImageDeformation(m);
   fp::BindPaneling(m);
+  fp::BindRender(m);
 }

@@ -17,6 +17,8 @@ The same engine calls the CLI and the GUI make, on numpy arrays:
   reconstructed into a surface, thesis 3.6).
 - Paneling (thesis chapter 4): ``panel`` (a design file to the report dict of
   ``formwork panel --json``) and ``read_panel_design``.
+- Renders (PNG files, need an X display: ``xvfb-run``): ``render_mesh`` (a mesh shaded or
+  coloured by a per-vertex field, with a colour bar) and ``render_histogram``.
 - Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
   ``panel_type``.
 
@@ -86,6 +88,9 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     # paneling
     panel,
     read_panel_design,
+    # renders (PNG, need an X display: xvfb-run)
+    render_histogram,
+    render_mesh,
 )
 
 __all__ = [
@@ -101,6 +106,7 @@ __all__ = [
     "process_curvature",
     "ImageDeformation", "deform_image", "read_image", "warp_image", "write_image",
     "panel", "read_panel_design",
+    "render_histogram", "render_mesh",
 ]
 
 # Show the public names in reprs, help() and tracebacks (formwork.Mesh, not

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,23 +32,52 @@ void RequireDisplay(const std::string& where);
 double SymmetricColourRange(const Eigen::VectorXd& values, const std::vector<bool>& mask,
                             double percentile);
 
+/// Lower and upper (P and 100 - P) `percentile`-th percentiles (0 to 50) of the finite
+/// `values` where `mask` is true (all if empty): the colour range of a sequential map, robust
+/// against a few outliers as SymmetricColourRange is. Falls back to the data's [min, max] if the
+/// percentiles coincide, and widens an empty range to [v - 0.5, v + 0.5] ([0, 1] without values).
+std::pair<double, double> SequentialColourRange(const Eigen::VectorXd& values,
+                                                const std::vector<bool>& mask, double percentile);
+
+/// The colour maps of RenderScalarField.
+enum class ScalarColourMap {
+  /// Signed quantities (mean, Gaussian, principal curvatures): Moreland's cool-to-warm map,
+  /// blue - light grey - red, centred at 0 over [-range, range].
+  kDiverging,
+  /// Non-negative quantities (weights, distances): viridis, dark blue to yellow, over
+  /// [range_min, range_max]; perceptually uniform, so equal steps look equal.
+  kSequential,
+};
+
 /// Options of RenderScalarField.
 struct ScalarFieldRenderOptions {
   int width = 1024, height = 768;  ///< image size in pixels
   std::string title;               ///< legend title (e.g. "mean curvature")
-  /// Symmetric quantities (mean, Gaussian, principal curvatures) use the diverging map
-  /// blue - light grey - red centred at 0 (Moreland's cool-to-warm) over [-range, range].
-  /// range <= 0 means SymmetricColourRange(values, mask, range_percentile).
+  ScalarColourMap colour_map = ScalarColourMap::kDiverging;
+  /// Diverging: the half-width; range <= 0 means SymmetricColourRange(values, mask,
+  /// range_percentile).
   double range = 0;
+  /// Sequential: the range; range_min >= range_max means SequentialColourRange(values, mask,
+  /// 100 - range_percentile).
+  double range_min = 0, range_max = 0;
   double range_percentile = 98;
   std::vector<bool> mask;  ///< vertices the range is taken over (empty: all)
 };
 
+/// The colour range [min, max] RenderScalarField uses for `values` with `options`: [-r, r]
+/// for the diverging map, [range_min, range_max] for the sequential one, each resolved as
+/// documented in ScalarFieldRenderOptions.
+std::pair<double, double> ScalarFieldColourRange(const Eigen::VectorXd& values,
+                                                 const ScalarFieldRenderOptions& options);
+
 /// Renders `mesh` coloured by the `#V` `values` (interpolated over the faces, clamped to the
 /// range beyond it) with a colour legend (vtkScalarBarActor), a fixed three-quarter view, and
-/// writes an RGB PNG of the given size to `path` (temporary file + rename). Returns the range
-/// half-width used. Throws formwork::Error naming `path` if there is no display (see
-/// RequireDisplay), `values` has the wrong size, or the file cannot be written.
+/// writes an RGB PNG of the given size to `path` (temporary file + rename). Empty `values`
+/// render the mesh shaded in one light colour, without a legend. Returns the upper end of the
+/// colour range used, ScalarFieldColourRange(...).second (the half-width of the diverging map;
+/// 0 for a shaded render).
+/// Throws formwork::Error naming `path` if there is no display (see RequireDisplay), `values`
+/// has the wrong size, or the file cannot be written.
 double RenderScalarField(const Mesh& mesh, const Eigen::VectorXd& values, const std::string& path,
                          const ScalarFieldRenderOptions& options = {});
 

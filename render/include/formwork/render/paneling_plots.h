@@ -42,4 +42,11 @@ struct MoldReuseRenderOptions {
 void RenderMoldReuseHistogram(const PanelingResult& result, const std::string& path,
                               const MoldReuseRenderOptions& options = {});
 
+/// The two renders of a paneling output folder (formwork::PanelingOutputFiles), as `formwork
+/// panel --out` and formwork.panel(out=...) write them: RenderPanels titled "<N> panels, <M>
+/// molds, cost <C>" to `panels_png`, then RenderMoldReuseHistogram to `mold_reuse_png`. Throws
+/// as those do.
+void RenderPanelingPlots(const PanelingResult& result, const PluginRegistry& registry,
+                         const std::string& panels_png, const std::string& mold_reuse_png);
+
 }  // namespace formwork::render
