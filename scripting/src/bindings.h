@@ -33,6 +33,8 @@ void BindCurvatureProcessing(py::module_& m);
 void BindImage(py::module_& m);
 void BindImageDeformation(py::module_& m);
 void BindPaneling(py::module_& m);
+void BindSession(py::module_& m);
+void BindCurvatureFilter(py::module_& m);
 void BindRender(py::module_& m);
 
 // pybind11's Eigen caster rejects a wrongly shaped array with a generic TypeError listing the

@@ -24,5 +24,7 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindImage(m);
   fp::BindImageDeformation(m);
   fp::BindPaneling(m);
+  fp::BindSession(m);
+  fp::BindCurvatureFilter(m);
   fp::BindRender(m);
 }

@@ -13,12 +13,15 @@ The same engine calls the CLI and the GUI make, on numpy arrays:
 - Fixture meshes with known geometry: ``icosphere``, ``uv_sphere``, ``cylinder``, ``torus``,
   ``plane_grid``, ``surface_of_revolution``.
 - Curvature: ``curvature`` (principal, mean and Gaussian curvature per vertex at a scale);
+  ``curvature_targets`` (the targets a filter list asks for, per layer, before solving) and
   ``process_curvature`` (curvature-domain shape processing: filtered curvature targets
   reconstructed into a surface, thesis 3.6).
 - Paneling (thesis chapter 4): ``panel`` (a design file to the report dict of
   ``formwork panel --json``) and ``read_panel_design``.
 - Renders (PNG files, need an X display: ``xvfb-run``): ``render_mesh`` (a mesh shaded or
   coloured by a per-vertex field, with a colour bar) and ``render_histogram``.
+- Sessions: ``Session`` (a mesh, photo or design with its setup, painted fields and result, saved
+  as a versioned JSON file the GUI opens too; docs/sessions.md) and ``load_session``.
 - Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
   ``panel_type``.
 
@@ -79,6 +82,7 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     curvature,
     # curvature-domain processing
     process_curvature,
+    curvature_targets,
     # images and image deformation
     ImageDeformation,
     deform_image,
@@ -88,6 +92,10 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     # paneling
     panel,
     read_panel_design,
+    # sessions
+    SESSION_FORMAT_VERSION,
+    Session,
+    load_session,
     # renders (PNG, need an X display: xvfb-run)
     render_histogram,
     render_mesh,
@@ -103,9 +111,10 @@ __all__ = [
     "energy_block", "energy_blocks", "load_plugins", "panel_type", "panel_types", "plugins",
     "deform",
     "curvature",
-    "process_curvature",
+    "process_curvature", "curvature_targets",
     "ImageDeformation", "deform_image", "read_image", "warp_image", "write_image",
     "panel", "read_panel_design",
+    "SESSION_FORMAT_VERSION", "Session", "load_session",
     "render_histogram", "render_mesh",
 ]
 
