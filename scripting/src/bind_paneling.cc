@@ -19,6 +19,7 @@
 #include "formwork/paneling_output.h"
 #include "formwork/paneling_output_folder.h"
 #include "formwork/plugin_loader.h"
+#include "paneling_progress_bridge.h"
 #ifdef FORMWORK_HAVE_RENDER
 #include "formwork/render/curvature_plots.h"  // RequireDisplay
 #include "formwork/render/paneling_plots.h"
@@ -27,45 +28,6 @@
 namespace formwork::python {
 
 namespace {
-
-// The paneling callback runs on the calling thread between steps, with the GIL released: it
-// re-acquires the GIL, checks for Ctrl-C (PyErr_CheckSignals) and calls the Python callable.
-// A Python exception (KeyboardInterrupt included) must not unwind through the engine: it is
-// kept, the run is cancelled, and Rethrow() raises it once RunPaneling has returned.
-class PanelingProgressBridge {
- public:
-  explicit PanelingProgressBridge(py::object progress) : progress_(std::move(progress)) {}
-
-  std::function<bool(const PanelingProgress&)> Callback() {
-    return [this](const PanelingProgress& p) {
-      py::gil_scoped_acquire gil;
-      try {
-        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-        if (progress_.is_none()) return true;
-        py::dict report;
-        report["iteration"] = p.iteration;
-        report["num_iterations"] = p.num_iterations;
-        report["stage"] = p.stage;
-        report["divergence_mm"] = 1000.0 * p.thresholds.divergence;
-        report["kink_deg"] = p.thresholds.kink * 180.0 / M_PI;
-        report["cost"] = p.cost;
-        report["molds"] = p.molds;
-        report["seconds"] = p.seconds;
-        const py::object answer = progress_(report);
-        return answer.is_none() || answer.cast<bool>();
-      } catch (...) {
-        error_ = std::current_exception();
-        return false;
-      }
-    };
-  }
-  bool failed() const { return static_cast<bool>(error_); }
-  [[noreturn]] void Rethrow() const { std::rethrow_exception(error_); }
-
- private:
-  py::object progress_;
-  std::exception_ptr error_;
-};
 
 // Why panel(out=...) cannot render, or "" if it can.
 std::string RenderUnavailableReason([[maybe_unused]] const std::string& folder) {
