@@ -19,6 +19,7 @@ add_library(formwork_gui_core STATIC
   main_window.cc
   mesh_to_vtk.cc
   mesh_view.cc
+  open_file.cc
   screenshot.cc
   trackball_style.cc)
 target_include_directories(formwork_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

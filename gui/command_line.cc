@@ -68,7 +68,7 @@ CommandLine ParseCommandLine(int argc, char** argv) {
   parser.addOption(screenshot_option);
   parser.addOption(size_option);
   parser.addPositionalArgument(QStringLiteral("MESH"),
-                               QStringLiteral("Mesh file to open (.off .obj .ply .stl)."),
+                               QStringLiteral("Mesh file (.off .obj .ply .stl) or mesh session (.session.json) to open."),
                                QStringLiteral("[MESH]"));
 
   QStringList arguments;

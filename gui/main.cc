@@ -18,10 +18,10 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "command_line.h"
-#include "formwork/mesh_io.h"
 #include "formwork/version.h"
 #include "main_window.h"
 #include "mesh_view.h"
+#include "open_file.h"
 #include "screenshot.h"
 
 namespace {
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
   std::string load_error;
   if (!options.mesh_path.isEmpty()) {
     try {
-      mesh = formwork::ReadMesh(options.mesh_path.toStdString());
+      mesh = formwork_gui::ReadViewableMesh(options.mesh_path.toStdString());
     } catch (const std::exception& error) {
       load_error = OneLine(error.what());
     }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Menus, toolbar, status bar and file opening of formwork-gui. Reading goes through the same
-// formwork::ReadMesh the CLI uses, so a file fails here exactly as it fails there, with the same
-// one-line message.
+// formwork::ReadMesh the CLI uses (ReadSessionMesh for a session file), so a file fails here
+// exactly as it fails there, with the same one-line message.
 #include "main_window.h"
 
 #include <exception>
@@ -22,9 +22,9 @@
 #include <QStyle>
 #include <QToolBar>
 
-#include "formwork/mesh_io.h"
 #include "formwork/version.h"
 #include "mesh_view.h"
+#include "open_file.h"
 
 namespace formwork_gui {
 namespace {
@@ -91,7 +91,7 @@ bool MainWindow::OpenMesh(const QString& path) {
   formwork::Mesh mesh;
   QGuiApplication::setOverrideCursor(Qt::WaitCursor);
   try {
-    mesh = formwork::ReadMesh(path.toStdString());
+    mesh = ReadViewableMesh(path.toStdString());
   } catch (const std::exception& error) {
     // formwork::Error is the documented failure; other std::exceptions (bad_alloc on a huge
     // file) get the same treatment rather than taking the window down.
@@ -125,7 +125,7 @@ void MainWindow::ResizeViewTo(const QSize& size, bool fixed) {
 void MainWindow::ChooseAndOpenMesh() {
   const QString path = QFileDialog::getOpenFileName(
       this, tr("Open mesh"), last_directory_,
-      tr("Meshes (*.off *.obj *.ply *.stl *.OFF *.OBJ *.PLY *.STL);;All files (*)"));
+      tr("Meshes and sessions (*.off *.obj *.ply *.stl *.OFF *.OBJ *.PLY *.STL *.session.json);;All files (*)"));
   if (path.isEmpty()) return;  // cancelled
   OpenMesh(path);
 }

@@ -8,12 +8,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <memory>
 
 #include <fmt/format.h>
 
-#include "formwork/energy_support.h"
+#include "formwork/energy_problem.h"
 #include "formwork/error.h"
 #include "formwork/geometry.h"
 #include "planar_deformation.h"
@@ -25,97 +24,17 @@ namespace {
 // Energy block id for each scalar constraint type.
 std::string BlockIdOf(const std::string& type) { return "energy." + type; }
 
-// Everything that must stay alive while the problem is solved: the cost functions may refer
-// to the context's arrays.
-struct BuiltTerm {
-  std::string name;
-  std::unique_ptr<EnergyBlock> block;
-  EnergyContext context;
-  std::vector<ceres::ResidualBlockId> residual_blocks;
-};
-
-class ProblemBuilder {
- public:
-  // `num_threads`: how many threads the per-evaluation cache uses (the solver's).
-  ProblemBuilder(const Mesh& reference, const PluginRegistry& registry, double* positions,
-                 const Eigen::VectorXd* vertex_weights, int num_threads)
-      : reference_(reference), registry_(registry), positions_(positions),
-        vertex_weights_(vertex_weights), cache_(std::make_unique<EvaluationCache>(num_threads)),
-        problem_(ProblemOptions(cache_.get())) {}
-
-  std::unique_ptr<EnergyBlock> Create(const std::string& id, ParameterValues parameters,
-                                      const std::string& owner) const {
-    const EnergyBlockDescriptor* descriptor = registry_.FindEnergyBlock(id);
-    if (descriptor == nullptr) {
-      throw Error(owner, fmt::format("needs the energy block '{}', which no loaded plugin provides "
-                                     "(see formwork plugins)", id));
-    }
-    return descriptor->create(ResolveParameters(id, descriptor->parameters, parameters));
+// The block `id` from the registry with `parameters` resolved against its declaration;
+// `owner` names the setup entry that asked for it.
+std::unique_ptr<EnergyBlock> CreateBlock(const PluginRegistry& registry, const std::string& id,
+                                         const ParameterValues& parameters, const std::string& owner) {
+  const EnergyBlockDescriptor* descriptor = registry.FindEnergyBlock(id);
+  if (descriptor == nullptr) {
+    throw Error(owner, fmt::format("needs the energy block '{}', which no loaded plugin provides "
+                                   "(see formwork plugins)", id));
   }
-
-  // Adds a term; the context's pointers must outlive Solve.
-  BuiltTerm& Add(const std::string& name, std::unique_ptr<EnergyBlock> block, EnergySelection selection,
-                 const double* targets = nullptr) {
-    auto term = std::make_unique<BuiltTerm>();
-    term->name = name;
-    term->block = std::move(block);
-    term->context.reference = &reference_;
-    term->context.positions = positions_;
-    term->context.targets = targets;
-    term->context.vertex_weights = vertex_weights_;
-    term->context.selection = selection;
-    term->context.cache = use_cache_ ? cache_.get() : nullptr;
-    // Ceres lists residual blocks in the order they were added (nothing is ever removed here),
-    // so this term's blocks are the tail after the call. (A set difference over all blocks per
-    // term cost 0.3 s on an image with 20 straight lines and 170k residual blocks.)
-    const size_t before = static_cast<size_t>(problem_.NumResidualBlocks());
-    term->block->AddResiduals(term->context, &problem_);
-    std::vector<ceres::ResidualBlockId> all;
-    problem_.GetResidualBlocks(&all);
-    term->residual_blocks.assign(all.begin() + static_cast<std::ptrdiff_t>(before), all.end());
-    terms_.push_back(std::move(term));
-    return *terms_.back();
-  }
-
-  // Vertices no energy uses are not in the problem (a parameter block without residuals would
-  // make J^T J singular); they simply keep their positions.
-  void SetConstant(int vertex) {
-    if (problem_.HasParameterBlock(positions_ + 3 * vertex)) {
-      problem_.SetParameterBlockConstant(positions_ + 3 * vertex);
-    }
-  }
-
-  std::vector<NamedResidualGroup> Groups() const {
-    std::vector<NamedResidualGroup> groups;
-    for (const auto& term : terms_) {
-      if (!term->residual_blocks.empty()) groups.push_back({term->name, term->residual_blocks});
-    }
-    return groups;
-  }
-
-  ceres::Problem& problem() { return problem_; }
-  const EvaluationCache& cache() const { return *cache_; }
-
- private:
-  // Shared per-evaluation quantities (normals, areas, curvature tensors) are computed once per
-  // evaluation point by the cache, which the problem runs before every evaluation.
-  static ceres::Problem::Options ProblemOptions(EvaluationCache* cache) {
-    ceres::Problem::Options options;
-    options.evaluation_callback = cache;
-    return options;
-  }
-
-  const Mesh& reference_;
-  const PluginRegistry& registry_;
-  double* positions_;
-  const Eigen::VectorXd* vertex_weights_;
-  std::unique_ptr<EvaluationCache> cache_;  // before problem_, which refers to it
-  // FORMWORK_NO_EVALUATION_CACHE=1 leaves every cost function computing everything itself
-  // (benchmarks of the cache against no cache; the results agree to rounding).
-  bool use_cache_ = std::getenv("FORMWORK_NO_EVALUATION_CACHE") == nullptr;
-  ceres::Problem problem_;
-  std::vector<std::unique_ptr<BuiltTerm>> terms_;
-};
+  return descriptor->create(ResolveParameters(id, descriptor->parameters, parameters));
+}
 
 ParameterValues WeightParameter(std::optional<double> weight) {
   ParameterValues values;
@@ -210,21 +129,21 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
     for (int v = 0; v < num_vertices; ++v) {
       if (hard[v]) x.row(v) = position_targets.row(v);
     }
-    ProblemBuilder builder(reference, registry, x.data(), vertex_weights, setup.solver.num_threads);
+    EnergyProblem builder(reference, x.data(), vertex_weights, setup.solver.num_threads);
     const DeformationWeights& w = setup.weights;
     if (w.conformal > 0) {
       ParameterValues p{{"weight", w.conformal}, {"form", w.conformal_form}};
-      builder.Add("energy.conformal", builder.Create("energy.conformal", p, "weights.conformal"), {});
+      builder.Add("energy.conformal", CreateBlock(registry, "energy.conformal", p, "weights.conformal"), {});
     }
     if (w.areal > 0) {
-      builder.Add("energy.areal", builder.Create("energy.areal", {{"weight", w.areal}}, "weights.areal"), {});
+      builder.Add("energy.areal", CreateBlock(registry, "energy.areal", {{"weight", w.areal}}, "weights.areal"), {});
     }
     if (w.curvature > 0) {
-      builder.Add("energy.curvature", builder.Create("energy.curvature", {{"weight", w.curvature}}, "weights.curvature"), {});
+      builder.Add("energy.curvature", CreateBlock(registry, "energy.curvature", {{"weight", w.curvature}}, "weights.curvature"), {});
     }
     if (w.position > 0) {
       // Soft positions of all vertices towards the undeformed mesh, against rigid drift.
-      builder.Add("energy.position", builder.Create("energy.position", {{"weight", w.position}}, "weights.position"),
+      builder.Add("energy.position", CreateBlock(registry, "energy.position", {{"weight", w.position}}, "weights.position"),
                   {}, undeformed.data());
     }
 
@@ -235,7 +154,7 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
         const double weight = c.weight ? *c.weight : (w.position > 0 ? w.position : 1.0);
         EnergySelection selection;
         selection.vertices = &c.vertices;
-        builder.Add(c.label, builder.Create("energy.position", {{"weight", weight}}, c.label), selection,
+        builder.Add(c.label, CreateBlock(registry, "energy.position", {{"weight", weight}}, c.label), selection,
                     position_targets.data());
         continue;
       }
@@ -247,12 +166,12 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
         parameters["scale"] = c.scale;
         EnergySelection selection;
         selection.targets_per_element = &c.element_targets;
-        builder.Add(c.label, builder.Create("energy.curvature", parameters, c.label), selection);
+        builder.Add(c.label, CreateBlock(registry, "energy.curvature", parameters, c.label), selection);
         continue;
       }
       ScalarConstraint s;
       s.spec = &c;
-      s.block = builder.Create(BlockIdOf(c.type), WeightParameter(c.weight), c.label);
+      s.block = CreateBlock(registry, BlockIdOf(c.type), WeightParameter(c.weight), c.label);
       s.selection.path = &c.path;
       s.selection.faces = &c.faces;
       if (c.element_targets.size() > 0) s.selection.targets_per_element = &c.element_targets;
@@ -273,7 +192,7 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
     }
     for (ScalarConstraint& s : scalars) {
       // The builder owns a fresh block per round; `s.block` stays for measuring.
-      builder.Add(s.spec->label, builder.Create(BlockIdOf(s.spec->type), WeightParameter(s.spec->weight), s.spec->label),
+      builder.Add(s.spec->label, CreateBlock(registry, BlockIdOf(s.spec->type), WeightParameter(s.spec->weight), s.spec->label),
                   s.selection);
     }
     for (int v = 0; v < num_vertices; ++v) {

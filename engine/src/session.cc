@@ -325,4 +325,22 @@ void CheckSessionMesh(Session& session, const Mesh& mesh, const std::string& whe
   session.source_faces = faces;
 }
 
+Mesh ReadSessionMesh(const std::string& path) {
+  Session session = ReadSession(path);
+  if (session.kind != SessionKind::kMesh) {
+    throw Error(path, fmt::format("this is a '{}' session; only mesh sessions can be shown as a mesh",
+                                  SessionKindName(session.kind)));
+  }
+  Mesh mesh = ReadMesh(session.source);
+  CheckSessionMesh(session, mesh, path);
+  if (session.result && session.result->positions.rows() > 0) mesh.SetPositions(session.result->positions);
+  return mesh;
+}
+
+bool IsSessionFileName(const std::string& path) {
+  const std::string name = Lower(fs::path(path).filename().string());
+  const std::string suffix = ".session.json";
+  return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 }  // namespace formwork

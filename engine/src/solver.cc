@@ -9,6 +9,8 @@
 #include <limits>
 #include <unordered_set>
 
+#include <fmt/format.h>
+
 #include "formwork/error.h"
 #include "solver_internal.h"
 
@@ -142,31 +144,13 @@ namespace {
 void CheckTolerance(const char* name, double value) {
   if (!(value >= 0.0) || !std::isfinite(value)) {
     throw Error("SolverOptions." + std::string(name),
-                "must be a finite number >= 0, got " + std::to_string(value));
+                "must be a finite number >= 0, got " + fmt::format("{}", value));
   }
 }
 
 void Validate(const ceres::Problem& problem, const SolverOptions& options,
               const std::vector<NamedResidualGroup>& groups) {
-  if (options.max_iterations < 0) {
-    throw Error("SolverOptions.max_iterations",
-                "must be >= 0, got " + std::to_string(options.max_iterations));
-  }
-  if (options.num_threads < 1) {
-    throw Error("SolverOptions.num_threads",
-                "must be >= 1, got " + std::to_string(options.num_threads));
-  }
-  CheckTolerance("gradient_tolerance", options.gradient_tolerance);
-  CheckTolerance("step_tolerance", options.step_tolerance);
-  CheckTolerance("function_tolerance", options.function_tolerance);
-  if (!(options.linear_tolerance > 0.0 && options.linear_tolerance < 1.0)) {
-    throw Error("SolverOptions.linear_tolerance",
-                "must be in (0, 1), got " + std::to_string(options.linear_tolerance));
-  }
-  if (options.max_linear_iterations < 1) {
-    throw Error("SolverOptions.max_linear_iterations",
-                "must be >= 1, got " + std::to_string(options.max_linear_iterations));
-  }
+  ValidateSolverOptions(options);
   if (groups.empty()) return;
   std::vector<ceres::ResidualBlockId> ids;
   problem.GetResidualBlocks(&ids);
@@ -215,6 +199,28 @@ SolverSummary SolveWithoutFreeParameters(ceres::Problem& problem, const SolverOp
 }
 
 }  // namespace
+
+void ValidateSolverOptions(const SolverOptions& options) {
+  if (options.max_iterations < 0) {
+    throw Error("SolverOptions.max_iterations",
+                "must be >= 0, got " + std::to_string(options.max_iterations));
+  }
+  if (options.num_threads < 1) {
+    throw Error("SolverOptions.num_threads",
+                "must be >= 1, got " + std::to_string(options.num_threads));
+  }
+  CheckTolerance("gradient_tolerance", options.gradient_tolerance);
+  CheckTolerance("step_tolerance", options.step_tolerance);
+  CheckTolerance("function_tolerance", options.function_tolerance);
+  if (!(options.linear_tolerance > 0.0 && options.linear_tolerance < 1.0)) {
+    throw Error("SolverOptions.linear_tolerance",
+                "must be in (0, 1), got " + fmt::format("{}", options.linear_tolerance));
+  }
+  if (options.max_linear_iterations < 1) {
+    throw Error("SolverOptions.max_linear_iterations",
+                "must be >= 1, got " + std::to_string(options.max_linear_iterations));
+  }
+}
 
 SolverSummary Solve(ceres::Problem& problem, const SolverOptions& options,
                     const std::vector<NamedResidualGroup>& groups) {

@@ -6,6 +6,7 @@
 #include <exception>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -33,6 +34,11 @@ void BindCurvatureProcessing(py::module_& m);
 void BindImage(py::module_& m);
 void BindImageDeformation(py::module_& m);
 void BindPaneling(py::module_& m);
+void BindSurfacePath(py::module_& m);
+void BindSelection(py::module_& m);
+void BindSolver(py::module_& m);
+void BindEnergyBlock(py::module_& m);
+void BindEnergyProblem(py::module_& m);
 void BindSession(py::module_& m);
 void BindCurvatureFilter(py::module_& m);
 void BindRender(py::module_& m);
@@ -49,6 +55,10 @@ FaceIndices FaceIndicesFromArray(const py::handle& object, const std::string& wh
 /// A one-dimensional array-like of numbers with `expected_size` entries, converted to float64.
 Eigen::VectorXd VectorFromArray(const py::handle& object, const std::string& what,
                                 Eigen::Index expected_size);
+
+/// A one-dimensional integer array-like (list, tuple, numpy array; empty allowed) of indices
+/// that fit 32 bits, in the given order. Range against the mesh is the caller's check.
+std::vector<int> IndicesFromArray(const py::handle& object, const std::string& what);
 
 /// An image from a numpy-like array (height, width[, channels 1-4]) of values in [0, 255].
 Image ImageFromArray(const py::handle& object, const std::string& what);
@@ -73,11 +83,13 @@ nlohmann::json PythonToJson(const py::object& object);
 /// (iteration, cost, max_gradient, step_size, evaluate_seconds, factor_seconds) and returns
 /// False to cancel (None or True continue). It runs with the GIL re-acquired; a Python exception
 /// must not unwind through the solver, so it cancels the solve and is kept here: call
-/// RethrowIfFailed() after the solve returns.
+/// RethrowIfFailed() after the solve returns. The callback also checks for Ctrl-C
+/// (PyErr_CheckSignals) at every iteration, with or without a callable: a SIGINT during the
+/// solve cancels it there and RethrowIfFailed() raises KeyboardInterrupt.
 class ProgressBridge {
  public:
   explicit ProgressBridge(py::object progress) : progress_(std::move(progress)) {}
-  /// An empty function if there is no callable.
+  /// Never empty: without a callable it still checks for Ctrl-C.
   std::function<bool(const IterationReport&)> Callback();
   void RethrowIfFailed() const;
 
@@ -85,5 +97,15 @@ class ProgressBridge {
   py::object progress_;
   std::exception_ptr error_;
 };
+
+/// The options of a formwork.SolverOptions object, or `defaults` if `options` is None; throws
+/// formwork.Error naming `what` for any other type.
+SolverOptions SolverOptionsFromPython(const py::object& options, const SolverOptions& defaults,
+                                      const std::string& what);
+
+/// A SolverSummary as a dict: converged, termination, iterations, initial_cost, final_cost,
+/// seconds, minimizer, symbolic_factorizations, numeric_factorizations and iterations_report
+/// (a list of dicts with every IterationReport field, block_energies as a dict).
+py::dict SolverSummaryToPython(const SolverSummary& summary);
 
 }  // namespace formwork::python

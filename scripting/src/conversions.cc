@@ -93,6 +93,29 @@ Eigen::VectorXd VectorFromArray(const py::handle& object, const std::string& wha
   return vector;
 }
 
+std::vector<int> IndicesFromArray(const py::handle& object, const std::string& what) {
+  py::array array = AsArray(object, what);
+  if (array.ndim() != 1) {
+    throw Error(what, "expected a one-dimensional array of indices, got shape " + ShapeText(array));
+  }
+  // As for faces: a float index is a mistake, not something to truncate; an empty list is float.
+  const char kind = array.dtype().kind();
+  if (kind != 'i' && kind != 'u' && array.size() != 0) {
+    throw Error(what, "expected integer indices, got dtype " + std::string(py::str(array.dtype())));
+  }
+  auto values = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(array);
+  if (!values) throw Error(what, "cannot convert the indices to integers");
+  std::vector<int> indices(static_cast<size_t>(values.size()));
+  for (py::ssize_t i = 0; i < values.size(); ++i) {
+    const std::int64_t value = values.data()[i];
+    if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+      throw Error(what, "index " + std::to_string(value) + " is out of range");
+    }
+    indices[static_cast<size_t>(i)] = static_cast<int>(value);
+  }
+  return indices;
+}
+
 py::str Utf8(const std::string& text) {
   PyObject* str = PyUnicode_DecodeUTF8(text.data(), static_cast<Py_ssize_t>(text.size()),
                                        "replace");
@@ -138,10 +161,13 @@ nlohmann::json PythonToJson(const py::object& object) {
 }
 
 std::function<bool(const IterationReport&)> ProgressBridge::Callback() {
-  if (progress_.is_none()) return {};
+  // A callback even without a callable: the solve runs with the GIL released, so Python's
+  // SIGINT handler only sets a flag, and this is where the flag is seen and the solve stopped.
   return [this](const IterationReport& r) {
     py::gil_scoped_acquire gil;
     try {
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (progress_.is_none()) return true;
       py::dict report;
       report["iteration"] = r.iteration;
       report["cost"] = r.cost;

@@ -24,6 +24,12 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindImage(m);
   fp::BindImageDeformation(m);
   fp::BindPaneling(m);
+  fp::BindSurfacePath(m);
+  fp::BindSelection(m);
+  // SolverOptions before the energies and minimize(), whose signatures name it.
+  fp::BindSolver(m);
+  fp::BindEnergyBlock(m);
+  fp::BindEnergyProblem(m);
   fp::BindSession(m);
   fp::BindCurvatureFilter(m);
   fp::BindRender(m);

@@ -100,3 +100,29 @@ set_tests_properties(gui.screenshot.bunny00 PROPERTIES
 set_tests_properties(gui.screenshot.bunny00.check PROPERTIES
   FIXTURES_REQUIRED gui_bunny00_png
   TIMEOUT 60)
+
+# A mesh session file (docs/sessions.md) opens like its mesh; a session of another kind is
+# refused with one line naming it.
+set(_session ${CMAKE_CURRENT_BINARY_DIR}/fandisk.session.json)
+file(WRITE ${_session} "{\"format\": \"formwork.session\", \"version\": 1, \"kind\": \"mesh\", \"source\": \"${FORMWORK_MESH_DIR}/fandisk.off\"}\n")
+set(_design_session ${CMAKE_CURRENT_BINARY_DIR}/roof.session.json)
+file(WRITE ${_design_session} "{\"format\": \"formwork.session\", \"version\": 1, \"kind\": \"paneling\", \"source\": \"roof.json\"}\n")
+set(_session_png ${CMAKE_CURRENT_BINARY_DIR}/fandisk_session.png)
+add_test(NAME gui.screenshot.session.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_session_png})
+add_test(NAME gui.screenshot.session
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 ${_gui} ${_session} --screenshot ${_session_png} --size 640x480)
+add_test(NAME gui.screenshot.session.check
+         COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_session_png}
+                 --size 640x480 --min-colours 100 --min-mesh-fraction 0.05)
+set_tests_properties(gui.screenshot.session.clean PROPERTIES FIXTURES_SETUP gui_session_clean)
+set_tests_properties(gui.screenshot.session.check PROPERTIES FIXTURES_REQUIRED gui_session_png TIMEOUT 60)
+add_test(NAME gui.bad_session.kind
+         COMMAND ${_case} --nonzero --stderr-one-line --stderr-contains roof.session.json
+                 --stderr-contains "only mesh sessions" --absent ${_unwritten_png}
+                 -- ${_gui} ${_design_session} --screenshot ${_unwritten_png})
+set_tests_properties(gui.screenshot.session PROPERTIES
+  FIXTURES_REQUIRED gui_session_clean FIXTURES_SETUP gui_session_png
+  TIMEOUT 120 RESOURCE_LOCK xvfb ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+set_tests_properties(gui.bad_session.kind PROPERTIES
+  TIMEOUT 60 ENVIRONMENT_MODIFICATION "DISPLAY=unset:;QT_QPA_PLATFORM=unset:")

@@ -141,5 +141,30 @@ TEST(Session, CheckSessionMeshRecordsAndComparesCounts) {
                         "the session was saved with a 42-vertex, 80-face mesh");
 }
 
+TEST(Session, ReadSessionMeshShowsTheResult) {
+  TemporaryFolder folder;
+  const Mesh mesh = MakeIcosphere(1.0, 1);
+  WriteMesh(mesh, folder.File("m.off"));
+  Session session = NewSession(folder.File("m.off"));
+  WriteSession(session, folder.File("m.session.json"));
+  const Mesh source = ReadSessionMesh(folder.File("m.session.json"));
+  EXPECT_EQ(source.num_vertices(), mesh.num_vertices());
+  EXPECT_TRUE(source.positions().isApprox(mesh.positions(), 1e-6));
+
+  SessionResult result;
+  result.positions = 2.0 * mesh.positions();
+  session.result = result;
+  WriteSession(session, folder.File("m.session.json"));
+  EXPECT_EQ(ReadSessionMesh(folder.File("m.session.json")).positions(), result.positions);
+
+  Session design = NewSession(folder.File("roof.json"));
+  WriteSession(design, folder.File("roof.session.json"));
+  EXPECT_FORMWORK_ERROR(ReadSessionMesh(folder.File("roof.session.json")),
+                        "roof.session.json: this is a 'paneling' session; only mesh sessions can be shown");
+  EXPECT_TRUE(IsSessionFileName("a/b/Fandisk.Session.JSON"));
+  EXPECT_FALSE(IsSessionFileName("a/b/fandisk.json"));
+  EXPECT_FALSE(IsSessionFileName(".session.json"));
+}
+
 }  // namespace
 }  // namespace formwork

@@ -104,4 +104,14 @@ void WriteSession(const Session& session, const std::string& path);
 /// the mismatch. Records the counts in `session` if it had none.
 void CheckSessionMesh(Session& session, const Mesh& mesh, const std::string& where);
 
+/// The mesh a viewer shows for the mesh session file `path`: its source mesh (read, and
+/// checked with CheckSessionMesh), moved to the result's positions if the session has a
+/// result. Throws formwork::Error naming `path` for a session of another kind, and the errors
+/// of ReadSession and ReadMesh.
+Mesh ReadSessionMesh(const std::string& path);
+
+/// Whether `path` names a session file by its name: "*.session.json" (case-insensitive), the
+/// name the GUI and the example scripts give them.
+bool IsSessionFileName(const std::string& path);
+
 }  // namespace formwork

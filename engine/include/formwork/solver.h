@@ -140,6 +140,12 @@ struct SolverSummary {
   std::vector<IterationReport> iterations_report;
 };
 
+/// Throws formwork::Error naming the field ("SolverOptions.max_iterations") and the value if
+/// `options` are invalid: max_iterations < 0, num_threads < 1, a tolerance of 2.45-2.47 not
+/// finite or < 0, linear_tolerance outside (0, 1), max_linear_iterations < 1. Solve() checks
+/// the same; this lets callers refuse options before building a problem.
+void ValidateSolverOptions(const SolverOptions& options);
+
 /// Minimizes F(x) = sum r^2 over all non-constant parameter blocks of `problem`, starting from
 /// and writing the result into the parameter blocks' own memory (e.g. the `#V x 3` position
 /// array of EnergyContext). Constant blocks are never written. The returned point is always the

@@ -22,6 +22,12 @@ The same engine calls the CLI and the GUI make, on numpy arrays:
   coloured by a per-vertex field, with a colour bar) and ``render_histogram``.
 - Sessions: ``Session`` (a mesh, photo or design with its setup, painted fields and result, saved
   as a versioned JSON file the GUI opens too; docs/sessions.md) and ``load_session``.
+- Selections and paths: ``select_vertices_in_box``, ``select_vertices_in_sphere``, ...,
+  ``select_faces_inside_path``, ``shortest_surface_path``, ``plane_section`` and
+  ``SurfacePath`` (points on the surface, with ``length``).
+- Energies: ``make_energy`` (an energy block from the registry with checked parameters: an
+  ``Energy`` with ``evaluate`` and ``measure``), ``minimize`` (a sum of energy terms, solved
+  like ``deform``) and ``SolverOptions``.
 - Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
   ``panel_type``.
 
@@ -92,6 +98,24 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     # paneling
     panel,
     read_panel_design,
+    # surface paths and selections
+    SurfacePath,
+    mesh_point_at_vertex,
+    plane_section,
+    select_faces,
+    select_faces_in_box,
+    select_faces_in_sphere,
+    select_faces_inside_path,
+    select_vertices,
+    select_vertices_below_plane,
+    select_vertices_in_box,
+    select_vertices_in_sphere,
+    shortest_surface_path,
+    # solver options, energy blocks and minimization
+    SolverOptions,
+    Energy,
+    make_energy,
+    minimize,
     # sessions
     SESSION_FORMAT_VERSION,
     Session,
@@ -114,6 +138,11 @@ __all__ = [
     "process_curvature", "curvature_targets",
     "ImageDeformation", "deform_image", "read_image", "warp_image", "write_image",
     "panel", "read_panel_design",
+    "SurfacePath", "mesh_point_at_vertex", "plane_section", "select_faces", "select_faces_in_box",
+    "select_faces_in_sphere", "select_faces_inside_path", "select_vertices",
+    "select_vertices_below_plane", "select_vertices_in_box", "select_vertices_in_sphere",
+    "shortest_surface_path",
+    "SolverOptions", "Energy", "make_energy", "minimize",
     "SESSION_FORMAT_VERSION", "Session", "load_session",
     "render_histogram", "render_mesh",
 ]
