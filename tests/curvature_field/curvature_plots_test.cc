@@ -57,6 +57,29 @@ TEST(CurvaturePlots, ColourRangeIsARobustPercentileOfMagnitudes) {
   EXPECT_DOUBLE_EQ(SymmetricColourRange(sparse, {}, 50), 2.0);  // falls back to the maximum
 }
 
+TEST(CurvaturePlots, SequentialRangeIsRobustAndNeverEmpty) {
+  Eigen::VectorXd values(102);
+  for (int i = 0; i <= 100; ++i) values[i] = i;
+  values[101] = 1e6;  // one outlier must not stretch the range
+  const auto [low, high] = SequentialColourRange(values, {}, 2);
+  EXPECT_GT(low, 1.0);
+  EXPECT_LT(low, 3.0);
+  EXPECT_GT(high, 97.0);
+  EXPECT_LT(high, 101.0);
+  EXPECT_EQ(SequentialColourRange(Eigen::VectorXd::Constant(5, 2.0), {}, 2), std::make_pair(1.5, 2.5));
+  EXPECT_EQ(SequentialColourRange(Eigen::VectorXd(), {}, 2), std::make_pair(0.0, 1.0));
+
+  ScalarFieldRenderOptions options;
+  options.range = 0.5;
+  EXPECT_EQ(ScalarFieldColourRange(values, options), std::make_pair(-0.5, 0.5));
+  options.colour_map = ScalarColourMap::kSequential;
+  options.range_min = 10;
+  options.range_max = 20;
+  EXPECT_EQ(ScalarFieldColourRange(values, options), std::make_pair(10.0, 20.0));
+  options.range_max = 0;  // no explicit range: the robust one, 2nd to 98th percentile
+  EXPECT_EQ(ScalarFieldColourRange(values, options), SequentialColourRange(values, {}, 2));
+}
+
 TEST(CurvaturePlots, RenderingWithoutADisplayFailsCleanly) {
   const char* saved = std::getenv("DISPLAY");
   const std::string display = saved ? saved : "";

@@ -7,6 +7,9 @@ endif()
 set(_environment PYTHONDONTWRITEBYTECODE=1 FORMWORK_PLUGIN_PATH= FORMWORK_CLI=$<TARGET_FILE:formwork>
                  FORMWORK_PYTHON_EXECUTABLE=${Python_EXECUTABLE})
 
+# The Interpreter's contract for hosts that keep it (the GUI's console): several scripts in one.
+formwork_add_gtest(python_embed_test SOURCES python_embed_test.cc LIBRARIES formwork_python_embed)
+
 # No PYTHONPATH: `formwork run` must find the package from the engine library itself.
 add_test(NAME scripting.run
          COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_run.py
