@@ -7,6 +7,7 @@ import subprocess
 import sys
 import textwrap
 
+import numpy as np
 import pytest
 
 import formwork
@@ -70,6 +71,19 @@ def test_sigint_during_process_curvature_raises_keyboard_interrupt():
     with pytest.raises(KeyboardInterrupt):
         formwork.process_curvature(sphere, filters, progress=interrupt_at(1, seen))
     assert seen == [0, 1]
+
+
+def test_sigint_during_deform_image_raises_keyboard_interrupt():
+    ys, xs = np.mgrid[0:150, 0:200]
+    photo = np.stack([xs * 255 // 200, ys * 255 // 150, xs * 0 + 128], axis=2).astype(np.uint8)
+    constraints = {"mesh": {"max_edge_px": 10},
+                   "constraints": [{"type": "area", "polygon": [[50, 50], [100, 50], [100, 100], [50, 100]],
+                                    "factor": 2.0}]}
+    seen = []
+    with pytest.raises(KeyboardInterrupt):
+        formwork.deform_image(photo, constraints, progress=interrupt_at(1, seen))
+    assert seen == [0, 1]
+    assert formwork.deform_image(photo, constraints).report["constraints"][0]["relative_error"] < 0.01
 
 
 # A child process so the real signal path is exercised: the parent sends SIGINT while the child
