@@ -36,9 +36,17 @@ bool IsBool(const py::handle& value) {
 // int. numpy integers are accepted through __index__ (operator.index), floats are not.
 int IntValue(const char* name, const py::handle& value) {
   if (IsBool(value) || PyFloat_Check(value.ptr()) || !PyIndex_Check(value.ptr())) Refuse(name, "an int", value);
-  const long long v = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr())).cast<long long>();
+  const py::int_ index = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+  if (!index) throw py::error_already_set();
+  // Beyond long long the cast itself fails; beyond int the field cannot hold it.
+  long long v = 0;
+  try {
+    v = index.cast<long long>();
+  } catch (const py::cast_error&) {
+    v = std::numeric_limits<long long>::max();
+  }
   if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
-    throw Error(Field(name), fmt::format("{} is out of range", v));
+    throw Error(Field(name), py::repr(index).cast<std::string>() + " is out of range for an int");
   }
   return static_cast<int>(v);
 }

@@ -135,6 +135,8 @@ def test_evaluate_errors_name_the_argument():
         length.evaluate(sphere, positions=np.zeros((5, 3)), path=path, target=1.0)
     with pytest.raises(formwork.Error, match=r"positions: expected an array of shape \(#V, 3\), got shape \(42, 2\)"):
         length.evaluate(sphere, positions=np.zeros((42, 2)), path=path, target=1.0)
+    with pytest.raises(formwork.Error, match="positions: every coordinate must be finite"):
+        length.evaluate(sphere, positions=np.full((42, 3), np.nan), path=path, target=1.0)
     with pytest.raises(formwork.Error, match="path: expected a formwork.SurfacePath, got list"):
         length.evaluate(sphere, path=[0, 1, 2], target=1.0)
     with pytest.raises(formwork.Error, match="faces: face 80 is out of range, the mesh has 80"):

@@ -55,6 +55,8 @@ def test_fields_are_set_by_keyword_and_by_attribute():
     ("max_iterations", True, "expected an int, got bool True"),
     ("max_iterations", 3.0, "expected an int, got float 3.0"),
     ("max_iterations", "3", "expected an int, got str '3'"),
+    ("max_iterations", 2**40, "1099511627776 is out of range for an int"),
+    ("max_iterations", 2**70, "1180591620717411303424 is out of range for an int"),
     ("num_threads", 0, "must be >= 1, got 0"),
     ("max_linear_iterations", 0, "must be >= 1, got 0"),
     ("gradient_tolerance", -1e-3, "must be a finite number >= 0, got -0.001"),
