@@ -55,7 +55,12 @@ def parse_arguments(argv):
     parser.add_argument("--python", default=sys.executable,
                         help="Python that runs the scripts otherwise (this one)")
     support.add_render_argument(parser)
-    return parser.parse_args(argv)
+    args = parser.parse_args(argv)
+    if args.formwork:
+        args.formwork = os.path.abspath(args.formwork)
+        if not os.access(args.formwork, os.X_OK):
+            parser.error(f"--formwork {args.formwork} is not an executable")
+    return args
 
 
 def key_numbers(summary):
