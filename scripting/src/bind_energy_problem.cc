@@ -67,7 +67,8 @@ void BindEnergyProblem(py::module_& m) {
           terms.push_back(std::move(term));
         }
         if (terms.empty()) throw Error("terms", "no energy terms to minimize");
-        const std::vector<int> fixed = IndicesFromArray(fixed_object, "fixed");
+        const std::vector<int> fixed =
+            fixed_object.is_none() ? std::vector<int>() : IndicesFromArray(fixed_object, "fixed");
         for (int v : fixed) {
           if (v < 0 || v >= reference.num_vertices()) {
             throw Error("fixed", fmt::format("vertex {} is out of range, the mesh has {} vertices", v, reference.num_vertices()));
@@ -126,7 +127,7 @@ reference: the undeformed Mesh. terms: a list of formwork.Energy (preservation e
 (Energy, selection) pairs, selection a SurfacePath or a dict with the keys path, faces,
 vertices, target, factor (target = factor x the value on the reference), target_positions,
 element_targets (see formwork.Energy). fixed: vertex indices held at their reference
-positions. options: a formwork.SolverOptions (default SolverOptions.for_deformation()).
+positions (None: none). options: a formwork.SolverOptions (default SolverOptions.for_deformation()).
 progress: optional callable taking a dict per iteration (iteration, cost, max_gradient,
 step_size, evaluate_seconds, factor_seconds); returning False cancels. Ctrl-C stops the solve
 at the next iteration and raises KeyboardInterrupt. vertex_weights: optional #V adaptive

@@ -204,10 +204,14 @@ def test_minimize_with_a_length_factor_shortens_the_path_and_holds_fixed_vertice
     # Fixed vertices do not move at all; the others do.
     np.testing.assert_array_equal(minimized.vertices[top], sphere.vertices[top])
     assert np.abs(minimized.vertices - sphere.vertices).max() > 0.1
-    # A SurfacePath alone is a selection too; the input mesh is untouched.
-    formwork.minimize(sphere, [formwork.make_energy("energy.conformal"), (formwork.make_energy("energy.length"), {"path": path, "target": before})],
-                      options=formwork.SolverOptions(max_iterations=1))
+    # The input mesh is untouched.
     assert np.allclose(np.linalg.norm(sphere.vertices, axis=1), 1.0)
+    # A SurfacePath alone is a selection too (here without the target a length needs).
+    _, one = formwork.minimize(sphere, [(formwork.make_energy("energy.path_curvature"), path)], fixed=None,
+                               options=formwork.SolverOptions(max_iterations=1))
+    assert one["terms"][0]["target"] is None and one["terms"][0]["initial"] is not None
+    with pytest.raises(formwork.Error, match="energy.length: the target length must be positive and finite, got 0"):
+        formwork.minimize(sphere, [(formwork.make_energy("energy.length"), path)])
 
 
 def test_minimize_reports_progress_and_cancels():
@@ -242,6 +246,8 @@ def test_minimize_errors_name_the_term():
         formwork.minimize(sphere, [(conformal, {"factor": 2.0})])
     with pytest.raises(formwork.Error, match="fixed: vertex 42 is out of range"):
         formwork.minimize(sphere, [conformal], fixed=[0, 42])
+    with pytest.raises(formwork.Error, match=r"fixed: expected a one-dimensional array of indices, got shape \(1, 2\)"):
+        formwork.minimize(sphere, [conformal], fixed=[[0, 1]])
     with pytest.raises(formwork.Error, match="fixed: expected integer indices, got dtype float64"):
         formwork.minimize(sphere, [conformal], fixed=np.array([0.5]))
     with pytest.raises(formwork.Error, match="options: expected a formwork.SolverOptions or None, got dict"):
