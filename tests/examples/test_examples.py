@@ -160,6 +160,7 @@ def test_hypar_paneling(tmp_path):
     assert (out / "result" / "panels.obj").stat().st_size > 0
     if render:
         check_png(out / "result" / "panels.png", min_colours=4)
+        check_png(out / "result" / "mold_reuse.png", min_colours=4)
 
 
 def noisy_sphere(seed=3):
