@@ -12,64 +12,13 @@
 
 #include "bindings.h"
 #include "energy_terms.h"
+#include "parameter_conversion.h"
 #include "formwork/energy_problem.h"
 #include "formwork/error.h"
 #include "formwork/plugin_loader.h"
 
 namespace formwork::python {
 namespace {
-
-std::string TypeName(const py::handle& value) {
-  return py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>();
-}
-
-// Python values to the declared types' variants. The type check itself is ResolveParameters'
-// (one message for C++, CLI and Python), so this keeps the Python type as it is: a bool stays a
-// bool even though bool is an int subclass in Python, and is then refused for a double; a str
-// stays a str and is refused for an int.
-ParameterValue ParameterFromPython(const std::string& owner, const std::string& name, const py::handle& value) {
-  if (py::isinstance<py::bool_>(value) || TypeName(value) == "bool_") return PyObject_IsTrue(value.ptr()) == 1;
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  if (PyFloat_Check(value.ptr())) return PyFloat_AsDouble(value.ptr());
-  if (PyIndex_Check(value.ptr())) {
-    const py::int_ index = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
-    long long v = 0;
-    try {
-      v = index.cast<long long>();
-    } catch (const py::cast_error&) {
-      throw Error(owner, fmt::format("parameter '{}' = {} does not fit a 64-bit int", name,
-                                     py::repr(index).cast<std::string>()));
-    }
-    return static_cast<std::int64_t>(v);
-  }
-  // numpy.float32 and the like.
-  if (py::hasattr(value, "__float__")) return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
-  throw Error(owner, fmt::format("parameter '{}': cannot use a {} (expected bool, int, float or str)", name,
-                                 TypeName(value)));
-}
-
-py::object ParameterToPython(const ParameterValue& value) {
-  switch (value.index()) {
-    case 0: return py::bool_(std::get<bool>(value));
-    case 1: return py::int_(std::get<std::int64_t>(value));
-    case 2: return py::float_(std::get<double>(value));
-    default: return Utf8(std::get<std::string>(value));
-  }
-}
-
-// The text help() and __doc__ show: the block's own description (written once, in the plugin)
-// and its declared parameters.
-std::string EnergyDoc(const EnergyBlockDescriptor& d) {
-  std::string doc = d.label + " (" + d.id + ")\n\n" + d.description + "\n\nParameters:\n";
-  for (const ParameterSpec& p : d.parameters) {
-    doc += fmt::format("    {} ({}, default {}", p.name, ParameterTypeName(p.type), ParameterValueToString(p.default_value));
-    if (p.minimum) doc += fmt::format(", >= {}", *p.minimum);
-    if (p.maximum) doc += fmt::format(", <= {}", *p.maximum);
-    if (!p.unit.empty()) doc += ", " + p.unit;
-    doc += "): " + p.tooltip + "\n";
-  }
-  return doc;
-}
 
 std::vector<int> CheckedIndices(const py::object& object, const std::string& what, int count, const char* element) {
   std::vector<int> indices = IndicesFromArray(object, what);
@@ -233,18 +182,10 @@ Selections (keyword arguments of evaluate and measure, keys of a selection dict 
   energy.def_property_readonly(
       "parameters",
       [](const PythonEnergy& e) {
-        py::dict d;
-        for (const auto& [name, value] : e.parameters) d[Utf8(name)] = ParameterToPython(value);
-        return d;
+        return ParametersToPython(e.parameters);
       },
       "The resolved parameters: every declared parameter with its given or default value (a copy).");
-  energy.def("__repr__", [](const PythonEnergy& e) {
-    std::string text = "formwork.make_energy('" + e.descriptor.id + "'";
-    for (const auto& [name, value] : e.parameters) {
-      text += ", " + name + "=" + py::repr(ParameterToPython(value)).cast<std::string>();
-    }
-    return text + ")";
-  });
+  energy.def("__repr__", [](const PythonEnergy& e) { return FactoryRepr("make_energy", e.descriptor.id, e.parameters); });
 
   energy.def(
       "evaluate",
@@ -301,15 +242,11 @@ energies (conformal, areal, ...).
       "make_energy",
       [](const std::string& id, const py::kwargs& kwargs) {
         const EnergyBlockDescriptor& descriptor = GlobalPluginRegistry().GetEnergyBlock(id);  // lists known ids
-        ParameterValues given;
-        for (const auto& [key, value] : kwargs) {
-          const std::string name = key.cast<std::string>();
-          given[name] = ParameterFromPython(id, name, value);
-        }
-        PythonEnergy e{descriptor, ResolveParameters(id, descriptor.parameters, given)};
+        PythonEnergy e{descriptor, ResolveKeywordParameters(id, descriptor.parameters, kwargs)};
         e.Create();  // factories check values the declaration cannot (e.g. an unknown form)
         py::object object = py::cast(std::move(e));
-        object.attr("__doc__") = Utf8(EnergyDoc(descriptor));
+        object.attr("__doc__") =
+            Utf8(DeclaredItemDoc(descriptor.label, descriptor.id, descriptor.description, descriptor.parameters));
         return object;
       },
       py::arg("id"), R"doc(

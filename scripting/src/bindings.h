@@ -41,6 +41,7 @@ void BindEnergyBlock(py::module_& m);
 void BindEnergyProblem(py::module_& m);
 void BindSession(py::module_& m);
 void BindCurvatureFilter(py::module_& m);
+void BindPanelType(py::module_& m);
 void BindRender(py::module_& m);
 
 // pybind11's Eigen caster rejects a wrongly shaped array with a generic TypeError listing the

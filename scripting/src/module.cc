@@ -32,5 +32,6 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindEnergyProblem(m);
   fp::BindSession(m);
   fp::BindCurvatureFilter(m);
+  fp::BindPanelType(m);
   fp::BindRender(m);
 }

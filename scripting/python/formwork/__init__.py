@@ -29,7 +29,8 @@ The same engine calls the CLI and the GUI make, on numpy arrays:
   ``Energy`` with ``evaluate`` and ``measure``), ``minimize`` (a sum of energy terms, solved
   like ``deform``) and ``SolverOptions``.
 - Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
-  ``panel_type``.
+  ``panel_type``; ``make_panel_type`` (a configured ``PanelType``: fit, distances, closest point,
+  Taylor cubic).
 
 Every engine failure raises ``formwork.Error`` (a ``ValueError``) whose message names where the
 problem is (file and line, argument, parameter) and what it is.
@@ -81,6 +82,8 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     load_plugins,
     panel_type,
     panel_types,
+    PanelType,
+    make_panel_type,
     plugins,
     # deformation
     deform,
@@ -133,6 +136,7 @@ __all__ = [
     "boundary_loops", "connected_components", "genus",
     "cylinder", "icosphere", "plane_grid", "surface_of_revolution", "torus", "uv_sphere",
     "energy_block", "energy_blocks", "load_plugins", "panel_type", "panel_types", "plugins",
+    "PanelType", "make_panel_type",
     "deform",
     "curvature",
     "process_curvature", "curvature_targets",
