@@ -10,7 +10,8 @@ z = --fix-below are held in place. This is the script version of
 setup dict in main() to try other curves, factors or weights.
 
 Input: --mesh (default: fandisk.off of the build's extracted libcgal-demo meshes).
-Outputs in --out: fandisk_bend.off (the result), report.json (per constraint the target,
+Outputs in --out: fandisk_bend.off (the result), fandisk_bend.session.json (the session: mesh,
+setup and result, which formwork-gui opens and formwork.Session.load reads), report.json (per constraint the target,
 initial and achieved normal curvature and the relative error; the solver report; the largest
 displacement) and, unless --no-render, fandisk_before.png / fandisk_bend.png (the mean
 curvature of the input and the result, on one colour range).
@@ -66,8 +67,14 @@ def main(argv=None):
                          "path": {"plane": {"point": [0.0, 0.0, args.section_z], "normal": [0, 0, 1]}}}],
         "solver": {"minimizer": "gauss_newton", "max_iterations": args.max_iterations},
     }
-    support.say(SCRIPT, "solving (formwork.deform)")
-    deformed, solve = formwork.deform(mesh, setup, support.solver_progress(SCRIPT))
+    # A session holds the mesh, the setup and the result, and is saved beside the outputs:
+    # `formwork-gui OUT/fandisk_bend.session.json` shows the bent fandisk, and
+    # formwork.Session.load(...).solve() repeats this solve exactly (docs/sessions.md).
+    session = formwork.Session(args.mesh)
+    session.setup = setup
+    support.say(SCRIPT, "solving (formwork.Session.solve: formwork.deform on the session's mesh and setup)")
+    solve = session.solve(progress=support.solver_progress(SCRIPT))
+    deformed = session.result_mesh()
     section = solve["constraints"][0]
     moved = np.linalg.norm(deformed.vertices - mesh.vertices, axis=1)
     support.say(SCRIPT, f"normal curvature along the section: initial {section['initial']:.4g}, "
@@ -75,6 +82,7 @@ def main(argv=None):
                         f"(relative error {100 * section['relative_error']:.2f}%); "
                         f"{solve['iterations']} iterations, {solve['termination']}")
     out.write_mesh("fandisk_bend.off", deformed, key="mesh")
+    session.save(out.path("fandisk_bend.session.json", key="session"))
 
     renders = {}
     if not args.no_render:

@@ -107,6 +107,13 @@ def test_fandisk_bend(tmp_path, mesh_dir):
     result = formwork.read_mesh(str(out / "fandisk_bend.off"))
     assert result.num_vertices == report["input"]["vertices"]
     assert report["max_displacement"] > 1e-3  # it did bend
+    # The saved session holds the same result, and solving it again reproduces it exactly.
+    session = formwork.Session.load(out / "fandisk_bend.session.json")
+    assert session.kind == "mesh" and session.source == os.path.normpath(os.path.abspath(mesh_dir / "fandisk.off"))
+    stored = session.result["positions"]
+    assert np.allclose(stored, result.vertices, atol=1e-6)  # the OFF file holds single precision
+    session.solve()
+    assert np.array_equal(session.result["positions"], stored)
 
 
 def test_bunny_curvature_clamp(tmp_path, mesh_dir):
