@@ -69,6 +69,27 @@ Raises:
 Assigning replaces all positions; the new array must be #V x 3 with finite values.
 )doc");
   mesh.def_property_readonly(
+      "vertices_view",
+      [](const py::object& self_object) {
+        const Mesh& self = self_object.cast<const Mesh&>();
+        // OpenMesh keeps the points as one contiguous array of 3 doubles per vertex, which is
+        // exactly a C-ordered #V x 3 float64 array: no copy. The array keeps the Mesh alive, and
+        // is read-only because writing through it would bypass SetPositions' finiteness check.
+        static_assert(sizeof(TriMesh::Point) == 3 * sizeof(double), "points must be 3 packed doubles");
+        if (self.num_vertices() == 0) return py::array_t<double>(std::vector<py::ssize_t>{0, 3});
+        const double* data = self.om().points()[0].data();
+        py::array_t<double> view({static_cast<py::ssize_t>(self.num_vertices()), py::ssize_t{3}},
+                                 {static_cast<py::ssize_t>(3 * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+                                 data, self_object);
+        py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+        return view;
+      },
+      R"doc(
+#V x 3 float64 vertex positions without a copy: a read-only view of the mesh's own storage,
+which follows later changes of `vertices` and keeps the mesh alive. For large meshes in loops
+that only read positions; use `vertices` for a copy to modify.
+)doc");
+  mesh.def_property_readonly(
       "faces", [](const Mesh& self) { return self.faces(); },
       "#F x 3 int32 vertex indices of the triangles (a copy), counter-clockwise seen from "
       "outside.");

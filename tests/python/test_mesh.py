@@ -205,3 +205,22 @@ def test_package_exports_every_public_name_with_a_docstring():
             assert getattr(formwork.Mesh, name).__doc__, f"Mesh.{name}"
     assert formwork.Mesh.__module__ == "formwork"
     assert formwork.__version__.count(".") == 2
+
+
+def test_vertices_view_is_a_live_read_only_view_without_a_copy():
+    mesh = formwork.icosphere(1.0, 2)
+    view = mesh.vertices_view
+    assert view.shape == (mesh.num_vertices, 3) and view.dtype == np.float64
+    assert not view.flags.writeable
+    # Two views are the same memory (the mesh's own), a copy is not.
+    assert np.shares_memory(view, mesh.vertices_view)
+    assert not np.shares_memory(view, mesh.vertices)
+    assert np.array_equal(view, mesh.vertices)
+    mesh.vertices = 2.0 * mesh.vertices
+    assert np.array_equal(view, mesh.vertices)  # follows the mesh
+    with pytest.raises(ValueError, match="read-only"):
+        view[0, 0] = 1.0
+    expected = mesh.vertices
+    del mesh  # the view keeps the mesh alive
+    assert np.array_equal(view, expected)
+    assert formwork.Mesh().vertices_view.shape == (0, 3)
