@@ -23,3 +23,9 @@ add_dependencies(energy_conformal_test energy_conformal)
 formwork_add_gtest(conformal_convergence_test SOURCES conformal_convergence_test.cc
                    LIBRARIES formwork_energy_test_support)
 add_dependencies(conformal_convergence_test energy_conformal energy_areal)
+
+# The shipped derivative checker on test-only blocks (one with a wrong Jacobian) and the
+# metric energies.
+formwork_add_gtest(derivative_check_test SOURCES derivative_check_test.cc
+                   LIBRARIES formwork_energy_test_support)
+add_dependencies(derivative_check_test energy_areal energy_conformal)

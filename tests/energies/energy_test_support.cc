@@ -2,7 +2,6 @@
 // Shared fixtures of the energy-block tests (see energy_test_support.h).
 #include "energy_test_support.h"
 
-#include <ceres/gradient_checker.h>
 #include <ceres/problem.h>
 #include <gtest/gtest.h>
 
@@ -13,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "formwork/derivative_check.h"
 #include "formwork/generators.h"
 #include "formwork/plugin_loader.h"
 
@@ -122,37 +122,16 @@ EnergyEvaluation EvaluateEnergy(const EnergyBlock& block, const Mesh& reference,
 
 JacobianCheck CheckJacobians(const EnergyBlock& block, const Mesh& reference, Positions deformed,
                              double relative_precision) {
-  ceres::Problem problem;
-  const EnergyContext context = MakeContext(&reference, deformed.data());
-  block.AddResiduals(context, &problem);
-  std::vector<ceres::ResidualBlockId> residual_blocks;
-  problem.GetResidualBlocks(&residual_blocks);
-  ceres::NumericDiffOptions options;
-  // Ridders' first step is this fraction of |x|. The default 1e-2 is a step of ~0.01 on meshes
-  // of unit size, comparable to a tenth of an edge, where the 1/A' terms are far from
-  // polynomial and the extrapolation stops early with errors up to 1e-1 on correct Jacobians
-  // (checked against plain central differences). Starting at 1e-4 of |x| the estimates agree
-  // with the analytic Jacobians to about 1e-10.
-  options.ridders_relative_initial_step_size = 1e-4;
-  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+  // The shipped checker (formwork/derivative_check.h), at the test's own deformation.
+  DerivativeCheckOptions options;
+  options.tolerance = relative_precision;
+  DerivativeCheckReport report = BeginDerivativeCheck("energy block", reference, options);
+  CheckDerivativesAt(block, reference, deformed, EnergySelection(), options, &report);
   JacobianCheck check;
-  for (ceres::ResidualBlockId id : residual_blocks) {
-    const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(id);
-    std::vector<double*> parameter_blocks;
-    problem.GetParameterBlocksForResidualBlock(id, &parameter_blocks);
-    std::vector<const double*> parameters(parameter_blocks.begin(), parameter_blocks.end());
-    ceres::GradientChecker checker(cost, no_manifolds, options);
-    ceres::GradientChecker::ProbeResults results;
-    const bool passed = checker.Probe(parameters.data(), relative_precision, &results);
-    ++check.blocks;
-    if (!passed) {
-      if (check.failed == 0) check.first_error_log = results.error_log;
-      ++check.failed;
-    }
-    if (results.return_value) {
-      check.max_relative_error = std::max(check.max_relative_error, results.maximum_relative_error);
-    }
-  }
+  check.blocks = report.num_checked;
+  check.failed = report.num_failed;
+  check.max_relative_error = report.max_relative_error;
+  if (!report.passed()) check.first_error_log = report.Summary();
   return check;
 }
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Shared fixtures of the energy-block tests: loading one plugin module, random meshes and
 // deformations, evaluating a block's energy through a ceres::Problem, and checking every
-// residual block's analytic Jacobian against Ceres' finite differences.
+// residual block's analytic Jacobian with the shipped checker (formwork/derivative_check.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -60,9 +60,10 @@ struct JacobianCheck {
   int blocks = 0;                   ///< residual blocks probed
   int failed = 0;                   ///< blocks whose check failed or whose Evaluate failed
   double max_relative_error = 0;    ///< over all probed blocks
-  std::string first_error_log;      ///< GradientChecker's log of the first failure
+  std::string first_error_log;      ///< the checker's summary if a block failed
 };
-/// Probes every residual block of `block` at `deformed` with ceres::GradientChecker.
+/// Probes every residual block of `block` at `deformed` with formwork::CheckDerivativesAt
+/// (relative error as DerivativeCheckReport defines it, against `relative_precision`).
 JacobianCheck CheckJacobians(const EnergyBlock& block, const Mesh& reference, Positions deformed,
                              double relative_precision);
 
