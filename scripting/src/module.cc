@@ -17,9 +17,9 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindGeometry(m);
   fp::BindTopology(m);
   fp::BindGenerators(m);
-  fp::BindPlugins(m);
+  fp::BindPluginRegistry(m);
   fp::BindDeformation(m);
-  fp::BindCurvature(m);
+  fp::BindCurvatureField(m);
   fp::BindCurvatureProcessing(m);
   fp::BindImage(m);
   fp::BindImageDeformation(m);
@@ -30,6 +30,7 @@ PYBIND11_MODULE(_formwork, m) {
   fp::BindSolver(m);
   fp::BindEnergyBlock(m);
   fp::BindEnergyProblem(m);
+  fp::BindDerivativeCheck(m);
   fp::BindSession(m);
   fp::BindCurvatureFilter(m);
   fp::BindPanelType(m);

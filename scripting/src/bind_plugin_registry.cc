@@ -65,7 +65,7 @@ Each item is a dict:
 
 }  // namespace
 
-void BindPlugins(py::module_& m) {
+void BindPluginRegistry(py::module_& m) {
   // pybind11 copies docstrings while def() runs, so locals suffice.
   const std::string energy_blocks_doc =
       std::string("The registered energy blocks, sorted by id.\n") + kItemFields;

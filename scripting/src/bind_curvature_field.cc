@@ -9,7 +9,7 @@
 
 namespace formwork::python {
 
-void BindCurvature(py::module_& m) {
+void BindCurvatureField(py::module_& m) {
   m.def(
       "curvature",
       [](const Mesh& mesh, double scale, const std::string& neighbourhood) {
