@@ -8,6 +8,8 @@ function(formwork_add_gtest name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE formwork_engine GTest::gtest GTest::gtest_main
                         ${ARG_LIBRARIES})
+  # tests/support: helpers every test may use (build_tree_plugins.h).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE
     FORMWORK_TEST_MESH_DIR="${FORMWORK_MESH_DIR}"
     FORMWORK_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -12,20 +12,12 @@
 #include "formwork/geometry.h"
 #include "formwork/plugin_loader.h"
 #include "formwork/selection.h"
+#include "build_tree_plugins.h"
 
 namespace formwork {
 namespace {
 
-const PluginRegistry& Plugins() {
-  static PluginRegistry registry;
-  static const bool loaded = [] {
-    const PluginLoadReport report = LoadPlugins(registry, {FORMWORK_PLUGIN_BUILD_DIR});
-    EXPECT_TRUE(report.failures.empty()) << report.FailureSummary();
-    return true;
-  }();
-  (void)loaded;
-  return registry;
-}
+const PluginRegistry& Plugins() { return testing::BuildTreePlugins(); }
 
 // Thesis Fig. 3.3: a curve on a sphere shortened, the rest following.
 DeformationSetup EquatorSetup(double factor, SolverOptions::Minimizer minimizer) {

@@ -13,20 +13,12 @@
 #include "formwork/generators.h"
 #include "formwork/plugin_loader.h"
 #include "formwork/selection.h"
+#include "build_tree_plugins.h"
 
 namespace formwork {
 namespace {
 
-const PluginRegistry& Plugins() {
-  static PluginRegistry registry;
-  static const bool loaded = [] {
-    const PluginLoadReport report = LoadPlugins(registry, {FORMWORK_PLUGIN_BUILD_DIR});
-    EXPECT_TRUE(report.failures.empty()) << report.FailureSummary();
-    return true;
-  }();
-  (void)loaded;
-  return registry;
-}
+const PluginRegistry& Plugins() { return testing::BuildTreePlugins(); }
 
 std::unique_ptr<EnergyBlock> Block(const std::string& id, double weight) {
   const EnergyBlockDescriptor& d = Plugins().GetEnergyBlock(id);

@@ -15,21 +15,12 @@
 #include "formwork/geometry.h"
 #include "formwork/mesh.h"
 #include "formwork/plugin_loader.h"
+#include "build_tree_plugins.h"
 
 namespace formwork {
 namespace figures {
 
-// The build tree's plugins, loaded once per test executable.
-inline const PluginRegistry& Plugins() {
-  static PluginRegistry registry;
-  static const bool loaded = [] {
-    const PluginLoadReport report = LoadPlugins(registry, {FORMWORK_PLUGIN_BUILD_DIR});
-    EXPECT_TRUE(report.failures.empty()) << report.FailureSummary();
-    return true;
-  }();
-  (void)loaded;
-  return registry;
-}
+inline const PluginRegistry& Plugins() { return testing::BuildTreePlugins(); }
 
 // Prints the solve and every constraint's numbers on a few lines starting with `name`.
 inline void Print(const std::string& name, const DeformationResult& result) {

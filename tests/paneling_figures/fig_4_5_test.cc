@@ -21,17 +21,14 @@
 #include "formwork/panel_registration.h"
 #include "formwork/paneling.h"
 #include "formwork/plugin_loader.h"
+#include "build_tree_plugins.h"
 
 namespace formwork {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-const PluginRegistry& Registry() {
-  static PluginRegistry registry;
-  static const PluginLoadReport report = LoadPlugins(registry, {FORMWORK_PLUGIN_BUILD_DIR});
-  return registry;
-}
+const PluginRegistry& Registry() { return testing::BuildTreePlugins(); }
 
 std::unique_ptr<PanelType> Make(const std::string& id) {
   const PanelTypeDescriptor& descriptor = Registry().GetPanelType(id);

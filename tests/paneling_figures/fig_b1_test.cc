@@ -21,15 +21,12 @@
 #include "formwork/panel_metric.h"
 #include "formwork/panel_registration.h"
 #include "formwork/plugin_loader.h"
+#include "build_tree_plugins.h"
 
 namespace formwork {
 namespace {
 
-const PluginRegistry& Registry() {
-  static PluginRegistry registry;
-  static const PluginLoadReport report = LoadPlugins(registry, {FORMWORK_PLUGIN_BUILD_DIR});
-  return registry;
-}
+const PluginRegistry& Registry() { return testing::BuildTreePlugins(); }
 
 std::unique_ptr<PanelType> Make(const std::string& id) {
   const PanelTypeDescriptor& descriptor = Registry().GetPanelType(id);
