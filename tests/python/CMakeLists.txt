@@ -6,7 +6,18 @@ if(NOT FORMWORK_BUILD_PYTHON)
 endif()
 
 file(GLOB _python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+
+# A test-only energy module with a wrong Jacobian (test.scaled_jacobian) for
+# test_derivative_check.py, in its own folder so only that test loads it.
+set(FAKE_ENERGY_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/fake_energy_plugins)
+add_library(fake_scaled_jacobian MODULE fake_energy/scaled_jacobian_energy.cc)
+target_link_libraries(fake_scaled_jacobian PRIVATE formwork_engine)
+set_target_properties(fake_scaled_jacobian PROPERTIES
+  PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${FAKE_ENERGY_PLUGIN_DIR}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
 set(_environment
+  FORMWORK_TEST_FAKE_ENERGY_DIR=${FAKE_ENERGY_PLUGIN_DIR}
   PYTHONPATH=${PROJECT_BINARY_DIR}/python
   # Nothing written into the source tree (no __pycache__, see -p no:cacheprovider below).
   PYTHONDONTWRITEBYTECODE=1

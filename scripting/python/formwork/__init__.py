@@ -27,7 +27,8 @@ The same engine calls the CLI and the GUI make, on numpy arrays:
   ``SurfacePath`` (points on the surface, with ``length``).
 - Energies: ``make_energy`` (an energy block from the registry with checked parameters: an
   ``Energy`` with ``evaluate`` and ``measure``), ``minimize`` (a sum of energy terms, solved
-  like ``deform``) and ``SolverOptions``.
+  like ``deform``) and ``SolverOptions``; ``check_derivatives`` (an energy block's analytic
+  Jacobians against finite differences, for plugin authors: a ``DerivativeCheckReport``).
 - Plugins: ``plugins``, ``load_plugins``, ``energy_blocks``, ``energy_block``, ``panel_types``,
   ``panel_type``; ``make_panel_type`` (a configured ``PanelType``: fit, distances, closest point,
   Taylor cubic).
@@ -119,6 +120,9 @@ from formwork._formwork import (  # noqa: F401  (re-exports)
     Energy,
     make_energy,
     minimize,
+    # derivative check of energy blocks (plugin authors)
+    DerivativeCheckReport,
+    check_derivatives,
     # sessions
     SESSION_FORMAT_VERSION,
     Session,
@@ -147,6 +151,7 @@ __all__ = [
     "select_vertices_below_plane", "select_vertices_in_box", "select_vertices_in_sphere",
     "shortest_surface_path",
     "SolverOptions", "Energy", "make_energy", "minimize",
+    "DerivativeCheckReport", "check_derivatives",
     "SESSION_FORMAT_VERSION", "Session", "load_session",
     "render_histogram", "render_mesh",
 ]
