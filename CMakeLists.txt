@@ -35,6 +35,8 @@ if(FORMWORK_BUILD_TESTS)
 endif()
 
 add_subdirectory(engine)
+# The installed CMake package (Formwork::engine, formwork_add_plugin) for outside plugins.
+include(FormworkPackage)
 add_subdirectory(plugins)
 # The VTK plot library comes before the CLI, which links it when it exists.
 if(FORMWORK_BUILD_GUI)

@@ -40,7 +40,7 @@ set_target_properties(formwork_engine PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   INSTALL_RPATH "$ORIGIN")
 
-install(TARGETS formwork_engine LIBRARY DESTINATION lib)
+# The library itself is installed with its export set in cmake/FormworkPackage.cmake.
 install(DIRECTORY include/formwork DESTINATION include FILES_MATCHING PATTERN "*.h")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/formwork/version.h DESTINATION include/formwork)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/cost_sets DESTINATION share/formwork)

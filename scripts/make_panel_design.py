@@ -35,7 +35,7 @@ import tempfile
 
 import numpy as np
 
-CASES = ("hypar", "cylinder", "plane", "torus", "canopy", "arcs")
+CASES = ("hypar", "cylinder", "plane", "torus", "canopy", "arcs", "cone")
 
 
 # ------------------------------------------------------------------------------ the surfaces
@@ -70,6 +70,37 @@ def torus_point(u, v):
 # (x0, y0, height, sigma) in metres
 CANOPY_BUMPS = ((-26.0, -12.0, 12.0, 12.0), (22.0, -11.0, 9.0, 10.0),
                 (-17.0, 14.0, 8.0, 9.0), (27.0, 15.0, 10.0, 11.0))
+
+
+CONE_HALF_ANGLE = math.radians(60.0)
+CONE_SLANT = (6.0, 12.0)    # distances from the apex along the slope, metres
+CONE_SECTOR = math.pi / 3   # 60 degrees around the axis
+
+
+def cone_point(u, v):
+    """Axis = z, apex at (0, 0, 12 cos(alpha)) so the eaves (v = 12) sit at z = 0; u = angle
+    around the axis in [0, pi/3], v = distance from the apex along the slope."""
+    sa, ca = math.sin(CONE_HALF_ANGLE), math.cos(CONE_HALF_ANGLE)
+    return np.stack([v * sa * np.cos(u), v * sa * np.sin(u), CONE_SLANT[1] * ca - v * ca], axis=-1)
+
+
+# Design keys a case sets beyond the defaults of make_design.
+CASE_DESIGN_KEYS = {
+    # The cone is exact and made from one configurable mold; cylinders need one mold per ring
+    # and still miss the cone's varying curvature, planes do not fit 2 m panels at all. The
+    # costs (relative, glass-like, per m2 as the shipped sets) make panel.cone the cheapest
+    # curved type; the plane stays cheaper per m2 but cannot meet the thresholds.
+    "cone": {
+        "panel_types": ["panel.plane", "panel.cylinder", "panel.paraboloid", "panel.cone"],
+        "costs": {
+            "panel.plane": {"mold": 0, "panel": 1.0, "per": "m2", "assumptions": "flat stock, no mold"},
+            "panel.cylinder": {"mold": 20, "panel": 1.5, "per": "m2", "assumptions": "bending machine set-up"},
+            "panel.paraboloid": {"mold": 200, "panel": 12, "per": "panel", "assumptions": "custom slumping mold"},
+            "panel.cone": {"mold": 10, "panel": 1.2, "per": "m2",
+                           "assumptions": "configurable conical mold, one per opening angle"},
+        },
+    },
+}
 
 
 def canopy_height(x, y):
@@ -205,6 +236,15 @@ def build_case(name, size):
                 f"arcs of {curve.arc_length:.4g} m, radii {radii} m",
                 f"segment i is exactly a cylinder of radius r_i: {count} cylinder molds give zero "
                 "kink; fewer molds trade kinks for mold reuse (set cover, 4.3.2)")
+    if name == "cone":
+        lo, hi = CONE_SLANT
+        nu = panels_for(hi * math.sin(CONE_HALF_ANGLE) * CONE_SECTOR, size)
+        nv = panels_for(hi - lo, size)
+        return (cone_point, np.linspace(0, CONE_SECTOR, nu + 1), np.linspace(lo, hi, nv + 1), False,
+                f"conical roof, half opening angle {math.degrees(CONE_HALF_ANGLE):g} degrees, "
+                f"{lo:g} to {hi:g} m from the apex, 60 degree sector, {nv} rings of {nu} panels",
+                "every panel is a patch of one right circular cone: one panel.cone mold (alpha = "
+                "60 degrees, each panel at its own distance from the apex) makes every panel exactly")
     raise ValueError(name)
 
 
@@ -364,6 +404,7 @@ def make_design(case, out, panel_size=2.0, perturb_amount=0.0, seed=1, refine_by
         "thresholds": {"divergence_mm": 6, "kink_deg": 3},
         "costs": "glass",
     }
+    design.update(CASE_DESIGN_KEYS.get(case, {}))
     lengths = edge_lengths(layout_points, layout_faces)
     areas = quad_areas(layout_points, layout_faces)
     write_atomically(paths["reference"], obj_text(reference_points, triangles, header + [

@@ -1,0 +1,30 @@
+# SPDX-License-Identifier: MIT
+# cmake -DSOURCE_DIR=<example> -DBINARY_DIR=<build> -DPREFIX=<Formwork prefix>
+#       [-DGENERATOR=Ninja] [-DCXX_COMPILER=...] -P build_example.cmake
+# Configures and builds one out-of-tree example project against an installed Formwork, in a
+# fresh build folder, with at most 2 jobs (CI has 2 cores).
+foreach(_var SOURCE_DIR BINARY_DIR PREFIX)
+  if(NOT ${_var})
+    message(FATAL_ERROR "build_example.cmake: ${_var} is not set")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${BINARY_DIR})
+set(_configure ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${BINARY_DIR} -DCMAKE_PREFIX_PATH=${PREFIX})
+if(GENERATOR)
+  list(APPEND _configure -G ${GENERATOR})
+endif()
+if(CXX_COMPILER)
+  list(APPEND _configure -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
+endif()
+foreach(_step configure build)
+  if(_step STREQUAL "configure")
+    set(_command ${_configure})
+  else()
+    set(_command ${CMAKE_COMMAND} --build ${BINARY_DIR} -j2)
+  endif()
+  execute_process(COMMAND ${_command} OUTPUT_VARIABLE _out ERROR_VARIABLE _err RESULT_VARIABLE _result)
+  if(NOT _result EQUAL 0)
+    message(FATAL_ERROR "${_step} of ${SOURCE_DIR} failed (${_result}):\n${_out}\n${_err}")
+  endif()
+endforeach()
+message(STATUS "built ${SOURCE_DIR} against ${PREFIX} in ${BINARY_DIR}")
