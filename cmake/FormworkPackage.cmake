@@ -39,3 +39,7 @@ install(FILES ${PROJECT_BINARY_DIR}/package/FormworkConfig.cmake
               ${PROJECT_BINARY_DIR}/package/FormworkConfigVersion.cmake
               ${PROJECT_SOURCE_DIR}/cmake/FormworkPlugin.cmake
         DESTINATION ${FORMWORK_PACKAGE_INSTALL_DIR})
+
+# The out-of-tree example plugins, for users to copy (each folder builds on its own against
+# this package): <prefix>/share/formwork/plugin_examples/<kind>_<name>/.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/plugin_examples DESTINATION share/formwork)

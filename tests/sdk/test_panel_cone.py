@@ -8,7 +8,7 @@ the installed CLI and the installed Python module:
 - paneling the generated conical roof (scripts/make_panel_design.py cone) uses cones where they
   are the cheapest exact type, and none where they are not allowed or priced out.
 Environment (set by ctest): FORMWORK_SDK_PREFIX, FORMWORK_SDK_CONE_PLUGINS,
-FORMWORK_SDK_PYTHON_DIR, FORMWORK_SOURCE_DIR."""
+FORMWORK_SDK_PYTHON_DIR, FORMWORK_SOURCE_DIR, FORMWORK_SDK_CMAKE."""
 import json
 import math
 import os
@@ -55,6 +55,19 @@ def test_installed_cli_lists_the_cone_and_its_own_plugins():
     assert {"panel.plane", "panel.cylinder", "panel.paraboloid", "panel.torus", "panel.cubic"} <= set(ids)
     module = next(m for m in listing["modules"] if m["name"] == "panel_cone")
     assert pathlib.Path(module["path"]).parent == CONE_PLUGINS.resolve()
+
+
+def test_install_puts_the_module_into_the_prefix_plugin_folder(tmp_path):
+    """`cmake --install` of the example writes <prefix>/lib/formwork/plugins/panel_cone.so: the
+    folder an engine installed in that prefix searches without FORMWORK_PLUGIN_PATH. (Into a
+    scratch prefix: the shared sdk-prefix must stay as sdk.install made it for other tests.)"""
+    build = CONE_PLUGINS.parent
+    result = subprocess.run([os.environ.get("FORMWORK_SDK_CMAKE", "cmake"), "--install", str(build), "--prefix", str(tmp_path)],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "lib" / "formwork" / "plugins" / "panel_cone.so").is_file()
+    # The installed package ships the example sources for users to copy.
+    assert (PREFIX / "share" / "formwork" / "plugin_examples" / "panel_cone" / "panel_cone.cc").is_file()
 
 
 # ------------------------------------------------------------------------------ the geometry
