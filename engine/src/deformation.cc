@@ -42,6 +42,26 @@ ParameterValues WeightParameter(std::optional<double> weight) {
   return values;
 }
 
+// The block of a constraint: "energy.<type>" with its weight, or for the generic entry
+// (type "energy") the named block with its parameters (the weight already among them).
+std::string BlockIdOf(const DeformationConstraint& c) {
+  return c.type == "energy" ? c.energy_id : BlockIdOf(c.type);
+}
+ParameterValues ParametersOf(const DeformationConstraint& c) {
+  return c.type == "energy" ? c.parameters : WeightParameter(c.weight);
+}
+
+// What a generic energy entry selects: only the selectors it was given, so that a block that
+// reads "no vertices" as "all vertices" (energy.position) sees null.
+EnergySelection GenericSelection(const DeformationConstraint& c) {
+  EnergySelection selection;
+  if (!c.path.points.empty()) selection.path = &c.path;
+  if (!c.faces.empty()) selection.faces = &c.faces;
+  if (!c.vertices.empty()) selection.vertices = &c.vertices;
+  if (c.element_targets.size() > 0) selection.targets_per_element = &c.element_targets;
+  return selection;
+}
+
 double RelativeError(double achieved, double target) {
   const double error = std::abs(achieved - target);
   return target != 0.0 ? error / std::abs(target) : error;
@@ -169,12 +189,22 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
         builder.Add(c.label, CreateBlock(registry, "energy.curvature", parameters, c.label), selection);
         continue;
       }
+      if (c.type == "energy" && !c.target && !c.factor) {
+        // A generic energy without a target: a term like the preservation energies, with
+        // nothing to report.
+        builder.Add(c.label, CreateBlock(registry, c.energy_id, c.parameters, c.label), GenericSelection(c));
+        continue;
+      }
       ScalarConstraint s;
       s.spec = &c;
-      s.block = CreateBlock(registry, BlockIdOf(c.type), WeightParameter(c.weight), c.label);
-      s.selection.path = &c.path;
-      s.selection.faces = &c.faces;
-      if (c.element_targets.size() > 0) s.selection.targets_per_element = &c.element_targets;
+      s.block = CreateBlock(registry, BlockIdOf(c), ParametersOf(c), c.label);
+      if (c.type == "energy") {
+        s.selection = GenericSelection(c);
+      } else {
+        s.selection.path = &c.path;
+        s.selection.faces = &c.faces;
+        if (c.element_targets.size() > 0) s.selection.targets_per_element = &c.element_targets;
+      }
       // Initial value and absolute target are measured on the undeformed mesh, once.
       EnergyContext measure_context;
       measure_context.reference = &reference_in;
@@ -192,7 +222,7 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
     }
     for (ScalarConstraint& s : scalars) {
       // The builder owns a fresh block per round; `s.block` stays for measuring.
-      builder.Add(s.spec->label, CreateBlock(registry, BlockIdOf(s.spec->type), WeightParameter(s.spec->weight), s.spec->label),
+      builder.Add(s.spec->label, CreateBlock(registry, BlockIdOf(*s.spec), ParametersOf(*s.spec), s.spec->label),
                   s.selection);
     }
     for (int v = 0; v < num_vertices; ++v) {

@@ -4,6 +4,7 @@
 #include "formwork/deformation_setup.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -117,6 +118,40 @@ void json_entry::ParseSolverEntry(const Entry& entry, DeformationSetup& setup) {
 
 namespace {
 
+// The generic entry {"type": "energy", "id": ..., "parameters": {...}, selectors, "targets"}:
+// any registered energy block, its parameters as JSON scalars (checked against the block's
+// declaration when the deformation creates it, where the registry is known).
+void ParseGenericEnergy(const Entry& entry, const Mesh& mesh, DeformationConstraint& c) {
+  c.energy_id = entry.Child("id").String();
+  if (c.energy_id.empty()) entry.Child("id").Fail("must name an energy block (see formwork plugins)");
+  if (entry.Has("parameters")) {
+    const Entry parameters = entry.Child("parameters");
+    if (!parameters.value().is_object()) parameters.Fail("expected an object of parameter values");
+    for (const auto& [name, value] : parameters.value().items()) {
+      if (value.is_boolean()) {
+        c.parameters[name] = value.get<bool>();
+      } else if (value.is_number_integer()) {
+        c.parameters[name] = value.get<std::int64_t>();
+      } else if (value.is_number()) {
+        c.parameters[name] = value.get<double>();
+      } else if (value.is_string()) {
+        c.parameters[name] = value.get<std::string>();
+      } else {
+        parameters.Child(name).Fail("expected a bool, a number or a string, got " + value.dump());
+      }
+    }
+  }
+  if (entry.Has("path")) c.path = ParsePathSelector(entry.Child("path"), mesh);
+  if (entry.Has("patch")) c.faces = ParsePatchSelector(entry.Child("patch"), mesh);
+  if (entry.Has("vertices")) c.vertices = ParseVertexSelector(entry.Child("vertices"), mesh);
+  if (entry.Has("targets")) {
+    const Entry targets = entry.Child("targets");
+    if (!targets.value().is_array()) targets.Fail("expected a list of numbers");
+    c.element_targets.resize(static_cast<Eigen::Index>(targets.value().size()));
+    for (size_t k = 0; k < targets.value().size(); ++k) c.element_targets[k] = targets.Element(k).Number();
+  }
+}
+
 DeformationConstraint ParseConstraint(const Entry& entry, const Mesh& mesh, size_t index) {
   if (!entry.value().is_object()) entry.Fail("expected an object");
   DeformationConstraint c;
@@ -145,13 +180,28 @@ DeformationConstraint ParseConstraint(const Entry& entry, const Mesh& mesh, size
     if (!targets.value().is_array()) targets.Fail("expected a list of numbers");
     c.element_targets.resize(static_cast<Eigen::Index>(targets.value().size()));
     for (size_t k = 0; k < targets.value().size(); ++k) c.element_targets[k] = targets.Element(k).Number();
+  } else if (c.type == "energy") {
+    entry.RequireObject(with(scalar_keys, {"id", "parameters", "path", "patch", "vertices", "targets"}));
+    ParseGenericEnergy(entry, mesh, c);
   } else {
     entry.Child("type").Fail(fmt::format(
         "unknown constraint type '{}' (expected length, area, normal_curvature, path_curvature, "
-        "position or triangle_metric)", c.type));
+        "position, triangle_metric or energy)", c.type));
   }
-  if (entry.Has("name")) c.label = fmt::format("constraints[{}] ({} '{}')", index, c.type, entry.Child("name").String());
+  const std::string kind = c.type == "energy" ? "energy " + c.energy_id : c.type;
+  c.label = fmt::format("constraints[{}] ({})", index, kind);
+  if (entry.Has("name")) c.label = fmt::format("constraints[{}] ({} '{}')", index, kind, entry.Child("name").String());
   if (entry.Has("weight")) c.weight = entry.Child("weight").NonNegativeNumber();
+  if (c.type == "energy") {
+    if (c.weight) {
+      if (c.parameters.count("weight")) entry.Child("weight").Fail("give the weight here or in 'parameters', not both");
+      c.parameters["weight"] = *c.weight;
+    }
+    if (entry.Has("target") && entry.Has("factor")) entry.Fail("give at most one of 'target' and 'factor'");
+    if (entry.Has("target")) c.target = entry.Child("target").Number();
+    if (entry.Has("factor")) c.factor = entry.Child("factor").Number();
+    return c;
+  }
   const bool scalar = c.type != "position" && c.type != "triangle_metric";
   if (scalar) {
     const bool has_target = entry.Has("target"), has_factor = entry.Has("factor");

@@ -66,7 +66,7 @@ TEST(DeformationSetup, MistakesNameTheEntry) {
             "c.json: weights.areal: must not be negative, got -1");
   EXPECT_EQ(ErrorOf(Json::parse(R"({"constraints": [{"type": "lenght"}]})"), sphere),
             "c.json: constraints[0].type: unknown constraint type 'lenght' (expected length, area, "
-            "normal_curvature, path_curvature, position or triangle_metric)");
+            "normal_curvature, path_curvature, position, triangle_metric or energy)");
   EXPECT_EQ(ErrorOf(Json::parse(R"({"constraints": [{"type": "length", "path": {"vertices": [1, 2]},
                                     "factor": 2, "target": 1}]})"), sphere),
             "c.json: constraints[0]: give exactly one of 'target' (absolute) and 'factor' (of the current value)");
@@ -105,6 +105,65 @@ TEST(DeformationSetup, FileErrorsNameTheLine) {
   }
   std::filesystem::remove(path);
   EXPECT_THROW(ReadDeformationSetup("/nonexistent/c.json", sphere), Error);
+}
+
+}  // namespace
+}  // namespace formwork
+
+namespace formwork {
+namespace {
+
+TEST(DeformationSetup, GenericEnergyEntryNamesAnyBlockWithItsParameters) {
+  const Mesh sphere = MakeIcosphere(1.0, 2);
+  const Json document = Json::parse(R"({"constraints": [
+      {"type": "energy", "id": "energy.bending", "parameters": {"weight": 0.5, "flag": true, "n": 3, "s": "x"},
+       "name": "keep bends"},
+      {"type": "energy", "id": "energy.length", "path": {"plane": {"point": [0, 0, 0], "normal": [0, 0, 1]}},
+       "factor": 0.8, "weight": 2},
+      {"type": "energy", "id": "energy.position", "vertices": [1, 2], "patch": {"faces": [0, 3]},
+       "targets": [1, 2.5]}
+  ]})");
+  const DeformationSetup setup = ParseDeformationSetup(document, sphere, "c.json");
+  ASSERT_EQ(setup.constraints.size(), 3u);
+  const DeformationConstraint& bending = setup.constraints[0];
+  EXPECT_EQ(bending.type, "energy");
+  EXPECT_EQ(bending.energy_id, "energy.bending");
+  EXPECT_EQ(bending.label, "constraints[0] (energy energy.bending 'keep bends')");
+  EXPECT_EQ(std::get<double>(bending.parameters.at("weight")), 0.5);
+  EXPECT_EQ(std::get<bool>(bending.parameters.at("flag")), true);
+  EXPECT_EQ(std::get<std::int64_t>(bending.parameters.at("n")), 3);
+  EXPECT_EQ(std::get<std::string>(bending.parameters.at("s")), "x");
+  EXPECT_FALSE(bending.target || bending.factor);
+  const DeformationConstraint& length = setup.constraints[1];
+  EXPECT_EQ(length.label, "constraints[1] (energy energy.length)");
+  EXPECT_DOUBLE_EQ(*length.factor, 0.8);
+  EXPECT_EQ(std::get<double>(length.parameters.at("weight")), 2.0);  // `weight` goes in as a parameter
+  EXPECT_GE(length.path.points.size(), 3u);
+  const DeformationConstraint& position = setup.constraints[2];
+  EXPECT_EQ(position.vertices, (std::vector<int>{1, 2}));
+  EXPECT_EQ(position.faces, (std::vector<int>{0, 3}));
+  ASSERT_EQ(position.element_targets.size(), 2);
+  EXPECT_EQ(position.element_targets[1], 2.5);
+}
+
+TEST(DeformationSetup, GenericEnergyMistakesNameTheEntry) {
+  const Mesh sphere = MakeIcosphere(1.0, 1);
+  auto error = [&](const char* constraint) {
+    return ErrorOf(Json::parse(std::string(R"({"constraints": [)") + constraint + "]}"), sphere);
+  };
+  EXPECT_EQ(error(R"({"type": "energy"})"), "c.json: constraints[0]: missing key 'id'");
+  EXPECT_EQ(error(R"({"type": "energy", "id": ""})"),
+            "c.json: constraints[0].id: must name an energy block (see formwork plugins)");
+  EXPECT_EQ(error(R"({"type": "energy", "id": "energy.x", "parameters": [1]})"),
+            "c.json: constraints[0].parameters: expected an object of parameter values");
+  EXPECT_EQ(error(R"({"type": "energy", "id": "energy.x", "parameters": {"k": [1]}})"),
+            "c.json: constraints[0].parameters.k: expected a bool, a number or a string, got [1]");
+  EXPECT_EQ(error(R"({"type": "energy", "id": "energy.x", "weight": 1, "parameters": {"weight": 2}})"),
+            "c.json: constraints[0].weight: give the weight here or in 'parameters', not both");
+  EXPECT_EQ(error(R"({"type": "energy", "id": "energy.x", "target": 1, "factor": 2})"),
+            "c.json: constraints[0]: give at most one of 'target' and 'factor'");
+  EXPECT_NE(error(R"({"type": "energy", "id": "energy.x", "translate": [0, 0, 1]})").find("unknown key 'translate'"),
+            std::string::npos);
 }
 
 }  // namespace

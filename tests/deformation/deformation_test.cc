@@ -203,3 +203,66 @@ TEST(Deformation, ReportHasTheIssuesKeys) {
 
 }  // namespace
 }  // namespace formwork
+
+namespace formwork {
+namespace {
+
+// The generic constraints-file entry {"type": "energy", "id": ...} with a built-in block is the
+// same deformation as the block's own entry.
+TEST(Deformation, GenericEnergyEntryEqualsTheBuiltInEntry) {
+  const Mesh sphere = MakeIcosphere(1.0, 2);
+  DeformationSetup own = EquatorSetup(0.8, SolverOptions::Minimizer::kGaussNewton);
+  own.constraints[0].path = PlaneSection(sphere, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  own.constraints[0].weight = 2.0;
+  DeformationSetup generic = own;
+  generic.constraints[0].type = "energy";
+  generic.constraints[0].energy_id = "energy.length";
+  generic.constraints[0].parameters = {{"weight", 2.0}};
+  const DeformationResult a = Deform(sphere, own, Plugins());
+  const DeformationResult b = Deform(sphere, generic, Plugins());
+  EXPECT_EQ(a.positions, b.positions);
+  ASSERT_EQ(b.constraints.size(), 1u);
+  EXPECT_EQ(b.constraints[0].type, "energy");
+  EXPECT_DOUBLE_EQ(b.constraints[0].achieved, a.constraints[0].achieved);
+  // Without target or factor the block is a plain term (here soft positions of two vertices
+  // pulled nowhere: the undeformed mesh stays a minimum), with nothing to report.
+  DeformationSetup term;
+  DeformationConstraint position;
+  position.type = "energy";
+  position.label = "constraints[0] (energy energy.position)";
+  position.energy_id = "energy.position";
+  position.vertices = {0, 1};
+  term.constraints.push_back(position);
+  const DeformationResult c = Deform(sphere, term, Plugins());
+  EXPECT_TRUE(c.constraints.empty());
+  EXPECT_LT((c.positions - sphere.positions()).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Deformation, GenericEnergyEntryNamesAMissingBlockAndABadParameter) {
+  const Mesh sphere = MakeIcosphere(1.0, 1);
+  DeformationSetup setup;
+  DeformationConstraint c;
+  c.type = "energy";
+  c.label = "constraints[0] (energy energy.nope)";
+  c.energy_id = "energy.nope";
+  setup.constraints.push_back(c);
+  try {
+    Deform(sphere, setup, Plugins());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("constraints[0] (energy energy.nope): needs the energy block 'energy.nope'"),
+              std::string::npos) << e.what();
+  }
+  setup.constraints[0].energy_id = "energy.areal";
+  setup.constraints[0].parameters = {{"wieght", 1.0}};
+  try {
+    Deform(sphere, setup, Plugins());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("energy.areal"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("wieght"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace formwork

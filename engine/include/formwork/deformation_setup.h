@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formwork/mesh.h"
+#include "formwork/parameter.h"
 #include "formwork/solver.h"
 #include "formwork/surface_path.h"
 
@@ -35,8 +36,13 @@ struct DeformationWeights {
 struct DeformationConstraint {
   /// "length", "area", "normal_curvature", "path_curvature", "position", "triangle_metric",
   /// "curvature" (per-vertex principal-curvature targets of curvature-domain processing, 3.6;
-  /// built by curvature_processing.h, not read from constraints files).
+  /// built by curvature_processing.h, not read from constraints files), or "energy": any
+  /// registered energy block named by `energy_id` (a plugin's, too).
   std::string type;
+  /// "energy": the block's id and its declared parameters as given (resolved against the
+  /// declaration when the block is created; a constraint's `weight` is put in as "weight").
+  std::string energy_id;
+  ParameterValues parameters;
   /// Where it came from, for messages and reports: "constraints[2] (area)".
   std::string label;
   SurfacePath path;           ///< length, normal_curvature, path_curvature
