@@ -41,6 +41,10 @@ def formwork_module():
     import formwork
     assert pathlib.Path(formwork.__file__).resolve().is_relative_to(PYTHON_DIR), formwork.__file__
     formwork.load_plugins(str(CONE_PLUGINS))
+    listing = formwork.plugins()
+    # The installed module shares the installed engine, hence its plugin folder.
+    assert str((PREFIX / "lib" / "formwork" / "plugins").resolve()) in listing["directories"]
+    assert "panel.cone" in [t["id"] for t in listing["panel_types"]] and listing["failures"] == []
     return formwork
 
 
