@@ -4,7 +4,6 @@
 // fixtures (random displacements, surface points at vertices, scaled meshes).
 #pragma once
 
-#include <ceres/gradient_checker.h>
 #include <ceres/problem.h>
 #include <gtest/gtest.h>
 
@@ -18,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "formwork/derivative_check.h"
 #include "formwork/energy_block.h"
 #include "formwork/plugin_loader.h"
 
@@ -76,51 +76,27 @@ inline Evaluation Evaluate(const EnergyBlock& block, const Mesh& reference, Posi
   return result;
 }
 
-// Probes every residual block at the deformed positions with Ceres' GradientChecker and
-// returns the worst relative error of the analytic Jacobian, measured per residual row against
-// the row's largest finite-difference entry: |J - J_fd|_max / |J_fd row|_max. The checker's own
-// entry-wise measure divides by each entry, which for entries of 1e-8 next to entries of 1
-// (a far vertex of a path) reports differencing noise of 1e-14 as a relative error of 1e-6.
+// Probes every residual block at the deformed positions with the shipped derivative checker
+// (formwork/derivative_check.h: central differences, steps relative to the mean edge length)
+// and returns the worst relative error of the analytic Jacobians, each block's error measured
+// against its largest entry (entry-wise measures report the differencing noise of an entry of
+// 1e-8 next to entries of 1, a far vertex of a path, as a large relative error).
 inline double CheckGradients(const EnergyBlock& block, const Mesh& reference, Positions deformed,
                              const EnergySelection& selection,
                              const Eigen::VectorXd* vertex_weights = nullptr) {
-  ceres::Problem problem;
-  const int blocks = block.AddResiduals(Context(reference, deformed, selection, vertex_weights), &problem);
-  EXPECT_GT(blocks, 0);
-  std::vector<ceres::ResidualBlockId> ids;
-  problem.GetResidualBlocks(&ids);
-  // The checker differentiates with Ridders' method. Its default first step (1e-2, absolute for
-  // coordinates below 1, times 2^5 in the first tableau column) spans a good part of the
-  // fixtures' edges (~0.1), and its extrapolation then stops with errors of 1e-4 on sums over
-  // hundreds of triangles (measured: 0.48 at 1e-3, 2e-4 at 1e-4, 1.5e-8 at 1e-5); plain central
-  // differences agree with the analytic Jacobians to 1e-9 there.
-  ceres::NumericDiffOptions options;
-  options.ridders_relative_initial_step_size = 1e-5;
-  double worst = 0, jacobian_norm = 0;
-  for (ceres::ResidualBlockId id : ids) {
-    const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(id);
-    std::vector<double*> parameters;
-    problem.GetParameterBlocksForResidualBlock(id, &parameters);
-    const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-    ceres::GradientChecker checker(cost, no_manifolds, options);
-    ceres::GradientChecker::ProbeResults results;
-    checker.Probe(parameters.data(), 1e-6, &results);
-    EXPECT_TRUE(results.return_value) << results.error_log;
-    if (!results.return_value) continue;
-    for (int row = 0; row < cost->num_residuals(); ++row) {
-      double row_scale = 0, row_error = 0;
-      for (size_t j = 0; j < results.jacobians.size(); ++j) {
-        row_scale = std::max(row_scale, results.numeric_jacobians[j].row(row).cwiseAbs().maxCoeff());
-        row_error = std::max(row_error, (results.jacobians[j].row(row) - results.numeric_jacobians[j].row(row))
-                                            .cwiseAbs()
-                                            .maxCoeff());
-      }
-      if (row_scale > 0) worst = std::max(worst, row_error / row_scale);
-    }
-    for (const auto& jacobian : results.jacobians) jacobian_norm += jacobian.squaredNorm();
+  DerivativeCheckOptions options;
+  DerivativeCheckReport report = BeginDerivativeCheck("constraint block", reference, options);
+  CheckDerivativesAt(block, reference, deformed, selection, options, &report, nullptr, vertex_weights);
+  EXPECT_GT(report.num_checked, 0);
+  for (const ResidualBlockCheck& b : report.blocks) {
+    EXPECT_TRUE(b.evaluated) << report.Summary();
   }
-  EXPECT_GT(jacobian_norm, 0) << "all Jacobians are zero: nothing was compared";
-  return worst;
+  double jacobian_scale = 0;
+  for (const ResidualBlockCheck& b : report.blocks) {
+    jacobian_scale = std::max({jacobian_scale, std::abs(b.worst_analytic), std::abs(b.worst_finite_difference)});
+  }
+  EXPECT_GT(jacobian_scale, 0) << "all Jacobians are zero: nothing was compared";
+  return report.max_relative_error;
 }
 
 inline Positions RandomDisplacement(int rows, double amplitude, unsigned seed) {
