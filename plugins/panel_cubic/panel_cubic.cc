@@ -10,7 +10,6 @@
 // coefficients; Ceres refines them and the rigid frame on the signed point-to-surface
 // distances (central numeric derivatives of the exact closest-point distance).
 #include <ceres/ceres.h>
-#include <ceres/rotation.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -161,10 +160,8 @@ SurfacePoint CubicClosestPoint(const PanelCubic& P, const Eigen::Vector3d& p) {
 struct CubicResidual {
   Eigen::Vector3d p0;
   bool operator()(const double* w, const double* t, const double* shape, double* residual) const {
-    const double shifted[3] = {p0.x() - t[0], p0.y() - t[1], p0.z() - t[2]};
-    const double minus_w[3] = {-w[0], -w[1], -w[2]};
     double q[3];
-    ceres::AngleAxisRotatePoint(minus_w, shifted, q);
+    IncrementedCanonicalPoint(p0, w, t, q);
     const Eigen::Vector3d point(q[0], q[1], q[2]);
     const SurfacePoint foot = CubicClosestPoint(ToCubic(shape), point);
     residual[0] = (point - foot.point).dot(foot.normal);

@@ -11,7 +11,6 @@
 // frame and R = 1 / (2a); Ceres then refines R and the rigid frame (an angle-axis and
 // translation increment on the initial frame) on the signed point-to-surface distances.
 #include <ceres/ceres.h>
-#include <ceres/rotation.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -61,10 +60,8 @@ struct CylinderResidual {
   Eigen::Vector3d p0;
   template <typename T>
   bool operator()(const T* w, const T* t, const T* radius, T* residual) const {
-    const T shifted[3] = {T(p0.x()) - t[0], T(p0.y()) - t[1], T(p0.z()) - t[2]};
-    const T minus_w[3] = {-w[0], -w[1], -w[2]};
     T q[3];
-    ceres::AngleAxisRotatePoint(minus_w, shifted, q);
+    IncrementedCanonicalPoint(p0, w, t, q);
     residual[0] = CylinderSignedDistance(radius[0], q);
     return true;
   }

@@ -19,7 +19,6 @@
 // where the origin ended up (near the segment's principal-frame origin), not a property of the
 // torus; R1, R2 and the torus (centre, axis) are determined.
 #include <ceres/ceres.h>
-#include <ceres/rotation.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -78,10 +77,8 @@ struct TorusResidual {
   Eigen::Vector3d p0;
   template <typename T>
   bool operator()(const T* w, const T* t, const T* shape, T* residual) const {
-    const T shifted[3] = {T(p0.x()) - t[0], T(p0.y()) - t[1], T(p0.z()) - t[2]};
-    const T minus_w[3] = {-w[0], -w[1], -w[2]};
     T q[3];
-    ceres::AngleAxisRotatePoint(minus_w, shifted, q);
+    IncrementedCanonicalPoint(p0, w, t, q);
     residual[0] = TorusSignedDistance(shape[0], shape[1], shape[2], q);
     return true;
   }

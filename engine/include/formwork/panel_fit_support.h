@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <ceres/rotation.h>
 #include <ceres/solver.h>
 
 #include "formwork/error.h"
@@ -64,6 +65,17 @@ inline ceres::Solver::Options PanelFitSolverOptions(int max_iterations) {
   options.gradient_tolerance = 1e-16;
   options.logging_type = ceres::SILENT;
   return options;
+}
+
+/// Where `p0`, a point in the initial frame, lies in the canonical frame of the refined panel:
+/// q = R(w)^T (p0 - t) for the frame increment (angle-axis `w`, translation `t`) the refinement
+/// solves for (see ApplyFrameIncrement). The one step every panel type's point residual starts
+/// with; templated so Ceres' automatic differentiation can run through it.
+template <typename T>
+void IncrementedCanonicalPoint(const Eigen::Vector3d& p0, const T* w, const T* t, T* q) {
+  const T shifted[3] = {T(p0.x()) - t[0], T(p0.y()) - t[1], T(p0.z()) - t[2]};
+  const T minus_w[3] = {-w[0], -w[1], -w[2]};
+  ceres::AngleAxisRotatePoint(minus_w, shifted, q);
 }
 
 /// `initial` followed by the increment the refinement solved for: rotation by the angle-axis

@@ -30,7 +30,6 @@
 // from the apex); Ceres refines alpha, s and the rigid frame on the signed point-to-cone
 // distances. Derivatives by automatic differentiation: panel types need no analytic ones.
 #include <ceres/ceres.h>
-#include <ceres/rotation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -118,10 +117,8 @@ struct ConeResidual {
   Eigen::Vector3d p0;
   template <typename T>
   bool operator()(const T* w, const T* t, const T* shape, T* residual) const {
-    const T shifted[3] = {T(p0.x()) - t[0], T(p0.y()) - t[1], T(p0.z()) - t[2]};
-    const T minus_w[3] = {-w[0], -w[1], -w[2]};
     T q[3];
-    ceres::AngleAxisRotatePoint(minus_w, shifted, q);
+    formwork::IncrementedCanonicalPoint(p0, w, t, q);
     residual[0] = ConeSignedDistance(shape[0], shape[1], q);
     return true;
   }
