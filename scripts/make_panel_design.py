@@ -20,9 +20,13 @@ Cases (thesis chapter 4 and /work/shared/DATA.md):
   canopy    four Gaussian bumps over 100 x 60 m: generic freeform
   arcs      thesis Fig. 4.5: a strip (one panel high) extruded from a planar curve of
             tangent-continuous circle arcs, one arc per segment, radii 25 down to 5 m
+  subd_roof freeform roof over 60 x 40 m with an off-centre courtyard, given as a Catmull-Clark
+            control cage (reference = its limit surface, layout = the cage refined --level times,
+            the engine evaluates both with OpenSubdiv); no reference or layout OBJ is written.
+            608 panels at --panel-size 2, 8,192 at --panel-size 0.54 (--level 2)
 
 usage: make_panel_design.py CASE [--panel-size M] [--perturb S] [--seed N] [--refine K]
-                            [--out DIR] [--force]
+                            [--level L] [--out DIR] [--force]
 Only Python 3 and numpy.
 """
 import argparse
@@ -35,7 +39,7 @@ import tempfile
 
 import numpy as np
 
-CASES = ("hypar", "cylinder", "plane", "torus", "canopy", "arcs", "cone")
+CASES = ("hypar", "cylinder", "plane", "torus", "canopy", "arcs", "cone", "subd_roof")
 
 
 # ------------------------------------------------------------------------------ the surfaces
@@ -358,6 +362,89 @@ def quad_areas(points, faces):
                   + np.linalg.norm(np.cross(p2 - p0, p3 - p0), axis=1))
 
 
+# ------------------------------------------------------------------------------ subd_roof
+
+SUBD_ROOF_SIZE = (60.0, 40.0)          # footprint, metres, centred at the origin
+SUBD_ROOF_COURTYARD = (-20.0, -10.0, -5.0, 5.0)  # x0, x1, y0, y1 of the hole, metres
+SUBD_ROOF_REFERENCE_LEVEL = 4          # limit-surface tessellation of the engine's AABB tree
+
+
+def subd_roof_height(x, y):
+    """Control heights of the cage: a saddle with a raised crown and a sloping eave, so the
+    limit surface has curvature of both signs and no symmetry."""
+    return (6.0 + 2.5 * ((x / 30.0) ** 2 - (y / 20.0) ** 2)
+            + 5.0 * np.exp(-((x - 12.0) ** 2 + (y + 4.0) ** 2) / 250.0) + 0.04 * x - 0.03 * y)
+
+
+def subd_roof_cage(panel_size, level):
+    """Cage vertices (#V x 3) and quads (vertex loops, counter-clockwise seen from above) whose
+    faces refined `level` times are about `panel_size` wide: cage cells of panel_size 2^level.
+    Cells whose centre lies in the courtyard are left out, which gives an inner boundary whose
+    corners are irregular (three faces at a boundary vertex)."""
+    width, depth = SUBD_ROOF_SIZE
+    cell = panel_size * 2 ** level
+    nx, ny = max(3, int(round(width / cell))), max(3, int(round(depth / cell)))
+    xs, ys = np.linspace(-width / 2, width / 2, nx + 1), np.linspace(-depth / 2, depth / 2, ny + 1)
+    x0, x1, y0, y1 = SUBD_ROOF_COURTYARD
+    cells = []
+    for i in range(nx):
+        for j in range(ny):
+            cx, cy = 0.5 * (xs[i] + xs[i + 1]), 0.5 * (ys[j] + ys[j + 1])
+            inside = x0 <= cx <= x1 and y0 <= cy <= y1
+            # The hole must not reach the outer boundary (a vertex there would be non-manifold).
+            if inside and 0 < i < nx - 1 and 0 < j < ny - 1:
+                continue
+            cells.append((i, j))
+    index = {}
+    points = []
+    faces = []
+    for i, j in cells:
+        loop = []
+        for a, b in ((i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)):
+            if (a, b) not in index:
+                index[(a, b)] = len(points)
+                points.append((xs[a], ys[b], float(subd_roof_height(xs[a], ys[b]))))
+            loop.append(index[(a, b)])
+        faces.append(loop)
+    return np.array(points), faces, (nx, ny)
+
+
+def make_subd_roof(out, panel_size=2.0, level=2, force=False):
+    """Writes subd_roof_cage.obj and subd_roof.json; returns what was written."""
+    if not panel_size > 0:
+        raise ValueError(f"--panel-size must be > 0, got {panel_size}")
+    if not 0 <= level <= 6:
+        raise ValueError(f"--level must be in [0, 6], got {level}")
+    points, faces, grid = subd_roof_cage(panel_size, level)
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"cage": out / "subd_roof_cage.obj", "design": out / "subd_roof.json"}
+    existing = [str(p) for p in paths.values() if p.exists()]
+    if existing and not force:
+        raise FileExistsError(f"refusing to overwrite {', '.join(existing)} (use --force)")
+    panels = len(faces) * 4 ** level
+    description = (f"freeform roof over {SUBD_ROOF_SIZE[0]:g} x {SUBD_ROOF_SIZE[1]:g} m with a courtyard, "
+                   f"Catmull-Clark cage of {grid[0]} x {grid[1]} cells ({len(faces)} quads), layout = the "
+                   f"cage refined {level} times ({panels} panels)")
+    answer = "generic freeform: no exact answer; the reference is the limit surface of the cage"
+    design = {
+        "description": f"{description}. {answer}.",
+        "reference": {"cage": paths["cage"].name, "scheme": "catmull-clark",
+                      "level": max(SUBD_ROOF_REFERENCE_LEVEL, level + 1)},
+        "layout": {"subdivision_level": level},
+        "units": "m",
+        "thresholds": {"divergence_mm": 6, "kink_deg": 3},
+        "costs": "glass",
+    }
+    header = [f"make_panel_design.py subd_roof: {description}", "Catmull-Clark control cage"]
+    write_atomically(paths["cage"], obj_text(points, faces, header), force)
+    write_atomically(paths["design"], json.dumps(design, indent=2) + "\n", force)
+    lengths = edge_lengths(points, faces) / 2 ** level
+    return {"case": "subd_roof", "paths": {k: str(p) for k, p in paths.items()}, "panels": panels,
+            "cage_vertices": len(points), "cage_faces": len(faces), "grid": list(grid), "level": level,
+            "edge_m": [float(lengths.min()), float(lengths.mean()), float(lengths.max())]}
+
+
 def make_design(case, out, panel_size=2.0, perturb_amount=0.0, seed=1, refine_by=4, force=False):
     """Writes the design; returns a dict of what was written (paths, counts, sizes)."""
     if case not in CASES:
@@ -431,9 +518,24 @@ def main(argv=None):
                         help="tangential jitter of interior layout vertices, metres (0)")
     parser.add_argument("--seed", type=int, default=1, help="random seed of --perturb (1)")
     parser.add_argument("--refine", type=int, default=4, help="reference mesh = layout grid refined K x K (4)")
+    parser.add_argument("--level", type=int, default=2,
+                        help="subd_roof: refinement level of the cage that gives the layout (2)")
     parser.add_argument("--out", default=".", help="folder to write into (.)")
     parser.add_argument("--force", action="store_true", help="overwrite existing files")
     args = parser.parse_args(argv)
+    if args.case == "subd_roof":
+        try:
+            info = make_subd_roof(args.out, args.panel_size, args.level, args.force)
+        except (ValueError, FileExistsError) as error:
+            print(f"make_panel_design.py: {error}", file=sys.stderr)
+            return 1
+        e = info["edge_m"]
+        print(f"subd_roof: {info['panels']} panels (cage {info['grid'][0]} x {info['grid'][1]} cells, "
+              f"{info['cage_faces']} quads, refined {info['level']} times); panel edges about "
+              f"{e[0]:.3f} / {e[1]:.3f} / {e[2]:.3f} m (cage edges / 2^level, min / mean / max)")
+        print(f"  wrote {info['paths']['design']}")
+        print(f"  wrote {info['paths']['cage']} ({info['cage_vertices']} vertices, {info['cage_faces']} quads)")
+        return 0
     try:
         info = make_design(args.case, args.out, args.panel_size, args.perturb, args.seed, args.refine, args.force)
     except (ValueError, FileExistsError) as error:
