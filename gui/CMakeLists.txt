@@ -9,6 +9,8 @@ find_package(VTK 9.1 REQUIRED GLOBAL COMPONENTS
   CommonDataModel      # vtkPolyData, vtkCellArray
   RenderingCore        # vtkRenderer, vtkActor, vtkPolyDataMapper, vtkLightKit, vtkCamera
   RenderingOpenGL2     # the OpenGL implementations behind RenderingCore's factories
+  RenderingAnnotation  # vtkScalarBarActor (the map legend)
+  RenderingFreeType    # the text renderer behind the legend's labels
   InteractionStyle     # vtkInteractorStyleTrackballCamera
   GUISupportQt)        # QVTKOpenGLNativeWidget
 
@@ -22,6 +24,14 @@ add_library(formwork_gui_core STATIC
   open_file.cc
   screenshot.cc
   trackball_style.cc)
+# The workbench backbone: document and undo, settings, maps and their docks (docs/gui.md).
+target_sources(formwork_gui_core PRIVATE
+  color_map.cc
+  histogram_widget.cc
+  map_range_panel.cc
+  workbench_document.cc
+  workbench_maps.cc
+  workbench_settings.cc)
 target_include_directories(formwork_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formwork_gui_core PUBLIC formwork_engine Qt5::Widgets Qt5::OpenGL
                       ${VTK_LIBRARIES})

@@ -46,7 +46,8 @@ QSize ParseViewSize(const QString& text) {
 CommandLine ParseCommandLine(int argc, char** argv) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral(
-      "Formwork mesh viewer: shows a triangle mesh (OFF, OBJ, PLY, STL) with smooth shading.\n"
+      "Formwork workbench: opens a session (.session.json), a triangle mesh (OFF, OBJ, PLY, "
+      "STL), a photo or a paneling design.\n"
       "Drag to rotate, right-drag or wheel to zoom, middle-drag or Shift+drag to pan, "
       "R to reset the view."));
   // Our own help option rather than addHelpOption(): that one adds --help-all, which lists
@@ -63,12 +64,18 @@ CommandLine ParseCommandLine(int argc, char** argv) {
       QStringLiteral("size"),
       QStringLiteral("Size of the 3D view and of the screenshot in pixels (default 1024x768)."),
       QStringLiteral("WxH"));
+  const QCommandLineOption map_option(
+      QStringLiteral("map"),
+      QStringLiteral("Show a scalar map with its legend: kappa1, kappa2, mean, gaussian, "
+                     "kappa1_change, kappa2_change, kappa1_error, kappa2_error or field:NAME."),
+      QStringLiteral("NAME"));
   parser.addOption(help_option);
+  parser.addOption(map_option);
   parser.addOption(version_option);
   parser.addOption(screenshot_option);
   parser.addOption(size_option);
   parser.addPositionalArgument(QStringLiteral("MESH"),
-                               QStringLiteral("Mesh file (.off .obj .ply .stl) or mesh session (.session.json) to open."),
+                               QStringLiteral("Session (.session.json), mesh (.off .obj .ply .stl), photo or paneling design to open."),
                                QStringLiteral("[MESH]"));
 
   QStringList arguments;
@@ -113,6 +120,19 @@ CommandLine ParseCommandLine(int argc, char** argv) {
                             .arg(text)
                             .arg(kMinViewSide)
                             .arg(kMaxViewSide));
+    }
+  }
+  if (parser.isSet(map_option)) {
+    static const QStringList kMaps = {"kappa1", "kappa2", "mean", "gaussian", "kappa1_change",
+                                      "kappa2_change", "kappa1_error", "kappa2_error"};
+    result.options.map = parser.value(map_option);
+    if (!kMaps.contains(result.options.map) &&
+        !(result.options.map.startsWith("field:") && result.options.map.size() > 6)) {
+      return UsageError(QStringLiteral("--map '%1' is not one of %2 or field:NAME")
+                            .arg(result.options.map, kMaps.join(", ")));
+    }
+    if (result.options.mesh_path.isEmpty()) {
+      return UsageError(QStringLiteral("--map needs a MESH"));
     }
   }
   if (parser.isSet(screenshot_option)) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The command line of formwork-gui: `formwork-gui [MESH] [--screenshot FILE] [--size WxH]`.
+// The command line of formwork-gui:
+// `formwork-gui [FILE] [--screenshot PNG] [--size WxH] [--map NAME]`.
 // Parsed before any QApplication exists, so that --help, --version and usage errors work
 // without a display.
 #pragma once
@@ -14,6 +15,7 @@ struct GuiOptions {
   QString mesh_path;        ///< mesh to show at start; empty for none
   QString screenshot_path;  ///< non-empty: render once, save a PNG there and exit
   QSize view_size{1024, 768};  ///< size of the 3D view (and of the screenshot) in pixels
+  QString map;              ///< scalar map to show (WorkbenchMaps id); empty for none
 };
 
 /// The outcome of parsing: either options to run with, or a text to print and an exit code.

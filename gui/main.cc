@@ -23,6 +23,7 @@
 #include "mesh_view.h"
 #include "open_file.h"
 #include "screenshot.h"
+#include "workbench_document.h"
 
 namespace {
 
@@ -84,11 +85,11 @@ int main(int argc, char** argv) {
   const formwork_gui::GuiOptions& options = command_line.options;
   const bool screenshot = !options.screenshot_path.isEmpty();
 
-  std::optional<formwork::Mesh> mesh;
+  std::optional<formwork_gui::WorkbenchFile> file;
   std::string load_error;
   if (!options.mesh_path.isEmpty()) {
     try {
-      mesh = formwork_gui::ReadViewableMesh(options.mesh_path.toStdString());
+      file = formwork_gui::ReadWorkbenchFile(options.mesh_path.toStdString());
     } catch (const std::exception& error) {
       load_error = OneLine(error.what());
     }
@@ -103,8 +104,22 @@ int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
 
-  formwork_gui::MainWindow window;
-  if (mesh) window.ShowMesh(std::move(*mesh), options.mesh_path);
+  // A screenshot shows what the command line asks for, whatever the user's saved settings.
+  formwork_gui::MainWindow window(nullptr, /*use_settings=*/!screenshot);
+  if (file) {
+    try {
+      window.document()->Reset(std::move(file->session), std::move(file->mesh),
+                               QString::fromStdString(file->session_path));
+    } catch (const std::exception& error) {
+      PrintError(error.what());
+      return 1;
+    }
+    if (!options.map.isEmpty() && !window.ShowMap(options.map)) {
+      PrintError("--map " + options.map.toStdString() + ": not available for " +
+                 options.mesh_path.toStdString());
+      return 1;
+    }
+  }
   window.ResizeViewTo(options.view_size, /*fixed=*/screenshot);
   window.show();
 

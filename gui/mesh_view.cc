@@ -3,17 +3,30 @@
 // gradient so both bright and dark shading read against it, a warm clay surface colour that
 // shows curvature well under white light, a three-point light kit that follows the camera
 // (a single headlight flattens concave regions), and a bluish back face colour so the inside
-// of open surfaces is recognisable.
+// of open surfaces is recognisable. Scalar maps and reflection lines replace the clay colour
+// by a white base, so the map's colours (or the stripes) are not tinted.
 #include "mesh_view.h"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include <vtkCamera.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
 #include <vtkLightKit.h>
-#include <vtkPolyData.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
+#include <vtkTextProperty.h>
 
+#include "formwork/error.h"
 #include "mesh_to_vtk.h"
 #include "trackball_style.h"
 
@@ -24,6 +37,11 @@ constexpr double kBackgroundBottom[3] = {0.09, 0.10, 0.13};
 constexpr double kBackgroundTop[3] = {0.38, 0.42, 0.52};
 constexpr double kSurfaceColor[3] = {0.89, 0.74, 0.55};
 constexpr double kBackFaceColor[3] = {0.42, 0.50, 0.64};
+constexpr double kEdgeColor[3] = {0.10, 0.10, 0.12};
+constexpr char kMapArrayName[] = "formwork_map";
+// Texels per stripe pair of the reflection texture: half dark, half light, interpolated
+// linearly so the stripe edges are anti-aliased.
+constexpr int kStripeTexels = 32;
 
 }  // namespace
 
@@ -42,13 +60,13 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   mapper_->ScalarVisibilityOff();
   actor_->SetMapper(mapper_);
   vtkProperty* property = actor_->GetProperty();
-  property->SetColor(kSurfaceColor[0], kSurfaceColor[1], kSurfaceColor[2]);
-  property->SetInterpolationToPhong();
   property->SetAmbient(0.08);
   property->SetDiffuse(0.85);
   property->SetSpecular(0.30);
   property->SetSpecularPower(40.0);
   property->SetSpecularColor(1.0, 1.0, 1.0);
+  property->SetEdgeColor(kEdgeColor[0], kEdgeColor[1], kEdgeColor[2]);
+  property->SetLineWidth(1.0);
   vtkNew<vtkProperty> back_property;
   back_property->DeepCopy(property);
   back_property->SetColor(kBackFaceColor[0], kBackFaceColor[1], kBackFaceColor[2]);
@@ -57,17 +75,68 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   actor_->VisibilityOff();
   renderer_->AddActor(actor_);
 
+  // The stripe texture: one row, repeated along s.
+  vtkNew<vtkImageData> stripes;
+  stripes->SetDimensions(kStripeTexels, 1, 1);
+  stripes->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  for (int i = 0; i < kStripeTexels; ++i) {
+    const unsigned char level = i < kStripeTexels / 2 ? 20 : 245;
+    auto* texel = static_cast<unsigned char*>(stripes->GetScalarPointer(i, 0, 0));
+    texel[0] = texel[1] = texel[2] = level;
+  }
+  stripe_texture_->SetInputData(stripes);
+  stripe_texture_->RepeatOn();
+  stripe_texture_->InterpolateOn();
+  stripe_texture_->SetColorModeToDirectScalars();
+
+  scalar_bar_->SetOrientationToVertical();
+  scalar_bar_->SetNumberOfLabels(5);
+  scalar_bar_->SetLabelFormat("%-#9.3g");
+  scalar_bar_->SetPosition(0.88, 0.12);
+  scalar_bar_->SetPosition2(0.10, 0.76);
+  scalar_bar_->SetMaximumWidthInPixels(90);
+  scalar_bar_->UnconstrainedFontSizeOn();
+  scalar_bar_->GetTitleTextProperty()->SetFontSize(14);
+  scalar_bar_->GetLabelTextProperty()->SetFontSize(12);
+  scalar_bar_->GetTitleTextProperty()->ShadowOff();
+  scalar_bar_->GetLabelTextProperty()->ShadowOff();
+  scalar_bar_->VisibilityOff();
+  renderer_->AddViewProp(scalar_bar_);
+
+  // Before every render: the reflection coordinates follow the camera.
+  renderer_->AddObserver(vtkCommand::StartEvent, this, &MeshView::UpdateReflectionCoordinates);
+
   renderWindow()->AddRenderer(renderer_);
   vtkNew<TrackballStyle> style;
   style->SetDefaultRenderer(renderer_);
   interactor()->SetInteractorStyle(style);
+  UpdateSurfaceLook();
 }
 
-void MeshView::SetMesh(const formwork::Mesh& mesh) {
-  mapper_->SetInputData(MeshToPolyData(mesh));
+void MeshView::SetMesh(const formwork::Mesh& mesh, bool reset_camera) {
+  poly_data_ = MeshToPolyData(mesh);
+  mapper_->SetInputData(poly_data_);
   actor_->VisibilityOn();
   has_mesh_ = true;
-  ResetView();
+  HideScalars();
+  reflection_geometry_time_ = 0;
+  if (reset_camera) {
+    ResetView();
+  } else {
+    Redraw();
+  }
+}
+
+void MeshView::UpdatePositions(const formwork::Mesh& mesh) {
+  if (!poly_data_ || poly_data_->GetNumberOfPoints() != mesh.num_vertices()) {
+    SetMesh(mesh, /*reset_camera=*/false);
+    return;
+  }
+  const vtkSmartPointer<vtkPolyData> fresh = MeshToPolyData(mesh);
+  poly_data_->SetPoints(fresh->GetPoints());
+  poly_data_->GetPointData()->SetNormals(fresh->GetPointData()->GetNormals());
+  poly_data_->Modified();
+  Redraw();
 }
 
 void MeshView::ResetView() {
@@ -79,6 +148,145 @@ void MeshView::ResetView() {
   // visible props fits the view angle; it also resets the clipping range.
   renderer_->ResetCamera();
   Redraw();
+}
+
+void MeshView::SetShading(Shading shading) {
+  shading_ = shading;
+  UpdateSurfaceLook();
+  Redraw();
+}
+
+void MeshView::SetWireframe(bool on) {
+  wireframe_ = on;
+  UpdateSurfaceLook();
+  Redraw();
+}
+
+void MeshView::SetReflectionLines(bool on) {
+  reflection_lines_ = on;
+  reflection_camera_time_ = 0;
+  UpdateSurfaceLook();
+  Redraw();
+}
+
+void MeshView::SetReflectionStripes(int stripes) {
+  reflection_stripes_ = std::clamp(stripes, 1, 200);
+  reflection_camera_time_ = 0;
+  Redraw();
+}
+
+void MeshView::ShowScalars(const Eigen::VectorXd& values, MapDomain domain, ColorScale scale,
+                           MapRange range, const QString& title) {
+  if (!poly_data_) throw formwork::Error("map " + title.toStdString(), "no mesh is shown");
+  const vtkIdType expected =
+      domain == MapDomain::kVertex ? poly_data_->GetNumberOfPoints() : poly_data_->GetNumberOfCells();
+  if (values.size() != expected) {
+    throw formwork::Error("map " + title.toStdString(),
+                          "has " + std::to_string(values.size()) + " values for " +
+                              std::to_string(expected) +
+                              (domain == MapDomain::kVertex ? " vertices" : " faces"));
+  }
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(kMapArrayName);
+  array->SetNumberOfTuples(values.size());
+  std::copy(values.data(), values.data() + values.size(), array->GetPointer(0));
+  poly_data_->GetPointData()->RemoveArray(kMapArrayName);
+  poly_data_->GetCellData()->RemoveArray(kMapArrayName);
+  if (domain == MapDomain::kVertex) {
+    poly_data_->GetPointData()->SetScalars(array);
+    mapper_->SetScalarModeToUsePointData();
+  } else {
+    poly_data_->GetCellData()->SetScalars(array);
+    mapper_->SetScalarModeToUseCellData();
+  }
+  scale_ = scale;
+  showing_scalars_ = true;
+  scalar_bar_->SetTitle(title.toStdString().c_str());
+  SetScalarRange(range);
+}
+
+void MeshView::SetScalarRange(MapRange range) {
+  if (!showing_scalars_) return;
+  lookup_table_ = MakeLookupTable(scale_, range);
+  mapper_->SetLookupTable(lookup_table_);
+  mapper_->UseLookupTableScalarRangeOn();
+  scalar_bar_->SetLookupTable(lookup_table_);
+  UpdateSurfaceLook();
+  Redraw();
+}
+
+void MeshView::HideScalars() {
+  showing_scalars_ = false;
+  lookup_table_ = nullptr;
+  if (poly_data_) {
+    poly_data_->GetPointData()->RemoveArray(kMapArrayName);
+    poly_data_->GetCellData()->RemoveArray(kMapArrayName);
+  }
+  UpdateSurfaceLook();
+}
+
+void MeshView::UpdateSurfaceLook() {
+  vtkProperty* property = actor_->GetProperty();
+  if (shading_ == Shading::kFlat) {
+    property->SetInterpolationToFlat();
+  } else {
+    property->SetInterpolationToPhong();
+  }
+  actor_->GetBackfaceProperty()->SetInterpolation(property->GetInterpolation());
+  property->SetEdgeVisibility(wireframe_ ? 1 : 0);
+  const bool map_visible = showing_scalars_ && !reflection_lines_;
+  mapper_->SetScalarVisibility(map_visible ? 1 : 0);
+  if (map_visible || reflection_lines_) {
+    property->SetColor(1.0, 1.0, 1.0);
+    // Less specular light on a map, so highlights do not read as high values.
+    property->SetSpecular(reflection_lines_ ? 0.30 : 0.12);
+  } else {
+    property->SetColor(kSurfaceColor[0], kSurfaceColor[1], kSurfaceColor[2]);
+    property->SetSpecular(0.30);
+  }
+  actor_->SetTexture(reflection_lines_ ? stripe_texture_.GetPointer() : nullptr);
+  scalar_bar_->SetVisibility(map_visible ? 1 : 0);
+}
+
+void MeshView::UpdateReflectionCoordinates() {
+  if (!reflection_lines_ || !poly_data_) return;
+  vtkCamera* camera = renderer_->GetActiveCamera();
+  if (camera->GetMTime() == reflection_camera_time_ &&
+      poly_data_->GetPoints()->GetMTime() == reflection_geometry_time_ &&
+      poly_data_->GetPointData()->GetTCoords() != nullptr) {
+    return;
+  }
+  reflection_camera_time_ = camera->GetMTime();
+  reflection_geometry_time_ = poly_data_->GetPoints()->GetMTime();
+
+  double eye_array[3], up_array[3];
+  camera->GetPosition(eye_array);
+  camera->GetViewUp(up_array);
+  const Eigen::Vector3d eye(eye_array);
+  Eigen::Vector3d direction(camera->GetDirectionOfProjection());
+  Eigen::Vector3d up(up_array);
+  up = (up - up.dot(direction) * direction).normalized();
+  const bool parallel = camera->GetParallelProjection() != 0;
+
+  vtkDataArray* normals = poly_data_->GetPointData()->GetNormals();
+  const vtkIdType count = poly_data_->GetNumberOfPoints();
+  vtkNew<vtkFloatArray> coordinates;
+  coordinates->SetName("reflection_lines");
+  coordinates->SetNumberOfComponents(2);
+  coordinates->SetNumberOfTuples(count);
+  for (vtkIdType i = 0; i < count; ++i) {
+    double point[3], normal[3];
+    poly_data_->GetPoint(i, point);
+    normals->GetTuple(i, normal);
+    const Eigen::Vector3d n(normal);
+    Eigen::Vector3d to_eye = parallel ? Eigen::Vector3d(-direction) : Eigen::Vector3d(eye - Eigen::Vector3d(point));
+    const double length = to_eye.norm();
+    if (length > 0) to_eye /= length;
+    const Eigen::Vector3d reflected = 2.0 * n.dot(to_eye) * n - to_eye;
+    const double angle = std::acos(std::clamp(reflected.dot(up), -1.0, 1.0));
+    coordinates->SetTuple2(i, reflection_stripes_ * angle / M_PI, 0.5);
+  }
+  poly_data_->GetPointData()->SetTCoords(coordinates);
 }
 
 void MeshView::Redraw() {

@@ -1,16 +1,35 @@
 // SPDX-License-Identifier: MIT
-// What the viewer reads for a file the user opens: a mesh file, or a mesh session file
-// ("*.session.json", docs/sessions.md) shown as its result, or its source before a solve.
+// What the workbench reads for a file the user opens: a session file ("*.session.json",
+// docs/sessions.md) of any kind, or a plain input (mesh, photo, paneling design) that becomes a
+// new session on it. Plain functions, no Qt: the command line reads its file before a
+// QApplication exists, so that an unreadable file gives one line and an exit code.
 #pragma once
 
 #include <string>
 
 #include "formwork/mesh.h"
+#include "formwork/session.h"
 
 namespace formwork_gui {
 
-/// formwork::ReadSessionMesh for "*.session.json", else formwork::ReadMesh. Throws
-/// formwork::Error naming the file, as the CLI does for the same file.
+/// A session and the mesh the workbench shows for its source.
+struct WorkbenchFile {
+  formwork::Session session;
+  /// Mesh sessions: the source mesh (checked against the session with CheckSessionMesh).
+  /// Image sessions: the photo triangulated with formwork::TriangulateImage's default density
+  /// and no curves (pixel coordinates, z = 0). Paneling sessions: the design's reference
+  /// surface.
+  formwork::Mesh mesh;
+  /// `path` when it is a session file, else "".
+  std::string session_path;
+};
+
+/// Reads `path`: formwork::ReadSession for "*.session.json", else formwork::NewSession on it
+/// (kind from the extension), then the source as WorkbenchFile::mesh says. Throws
+/// formwork::Error naming the file (the session or its source) and the problem.
+WorkbenchFile ReadWorkbenchFile(const std::string& path);
+
+/// The mesh ReadWorkbenchFile shows, moved to the session's mesh result if it has one.
 formwork::Mesh ReadViewableMesh(const std::string& path);
 
 }  // namespace formwork_gui

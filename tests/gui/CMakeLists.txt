@@ -101,8 +101,8 @@ set_tests_properties(gui.screenshot.bunny00.check PROPERTIES
   FIXTURES_REQUIRED gui_bunny00_png
   TIMEOUT 60)
 
-# A mesh session file (docs/sessions.md) opens like its mesh; a session of another kind is
-# refused with one line naming it.
+# A mesh session file (docs/sessions.md) opens like its mesh; a paneling session opens its
+# design, and one whose design is missing fails with one line naming the design file.
 set(_session ${CMAKE_CURRENT_BINARY_DIR}/fandisk.session.json)
 file(WRITE ${_session} "{\"format\": \"formwork.session\", \"version\": 1, \"kind\": \"mesh\", \"source\": \"${FORMWORK_MESH_DIR}/fandisk.off\"}\n")
 set(_design_session ${CMAKE_CURRENT_BINARY_DIR}/roof.session.json)
@@ -117,12 +117,65 @@ add_test(NAME gui.screenshot.session.check
                  --size 640x480 --min-colours 100 --min-mesh-fraction 0.05)
 set_tests_properties(gui.screenshot.session.clean PROPERTIES FIXTURES_SETUP gui_session_clean)
 set_tests_properties(gui.screenshot.session.check PROPERTIES FIXTURES_REQUIRED gui_session_png TIMEOUT 60)
-add_test(NAME gui.bad_session.kind
-         COMMAND ${_case} --nonzero --stderr-one-line --stderr-contains roof.session.json
-                 --stderr-contains "only mesh sessions" --absent ${_unwritten_png}
+add_test(NAME gui.bad_session.missing_design
+         COMMAND ${_case} --nonzero --stderr-one-line --stderr-contains roof.json
+                 --absent ${_unwritten_png}
                  -- ${_gui} ${_design_session} --screenshot ${_unwritten_png})
 set_tests_properties(gui.screenshot.session PROPERTIES
   FIXTURES_REQUIRED gui_session_clean FIXTURES_SETUP gui_session_png
   TIMEOUT 120 RESOURCE_LOCK xvfb ENVIRONMENT "QT_QPA_PLATFORM=xcb")
-set_tests_properties(gui.bad_session.kind PROPERTIES
+set_tests_properties(gui.bad_session.missing_design PROPERTIES
+  TIMEOUT 60 ENVIRONMENT_MODIFICATION "DISPLAY=unset:;QT_QPA_PLATFORM=unset:")
+
+# The workbench backbone on bunny00 (gui_workbench_test.cc): document and undo, sessions,
+# recent files and settings, shading and reflection lines, curvature maps with legend, range
+# and histogram; a screenshot of each state, checked afterwards. Settings go to a temporary
+# folder the test makes, never the user's.
+set(_workbench_shots ${CMAKE_CURRENT_BINARY_DIR}/workbench_shots)
+file(MAKE_DIRECTORY ${_workbench_shots})
+set(_workbench_pngs workbench_kappa1.png workbench_smooth.png workbench_flat.png
+                    workbench_wireframe.png workbench_reflection.png)
+add_executable(gui_workbench_test gui_workbench_test.cc)
+target_link_libraries(gui_workbench_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
+target_compile_definitions(gui_workbench_test PRIVATE
+  FORMWORK_TEST_MESH_DIR="${FORMWORK_MESH_DIR}"
+  FORMWORK_GUI_WORKBENCH_SHOT_DIR="${_workbench_shots}")
+set_target_properties(gui_workbench_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+vtk_module_autoinit(TARGETS gui_workbench_test MODULES ${_vtk_modules})
+add_test(NAME gui.workbench.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_workbench_pngs}
+         WORKING_DIRECTORY ${_workbench_shots})
+add_test(NAME gui.workbench
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 $<TARGET_FILE:gui_workbench_test> --gtest_color=no)
+set_tests_properties(gui.workbench.clean PROPERTIES FIXTURES_SETUP gui_workbench_clean)
+set_tests_properties(gui.workbench PROPERTIES
+  FIXTURES_REQUIRED gui_workbench_clean FIXTURES_SETUP gui_workbench_png
+  TIMEOUT 300 RESOURCE_LOCK xvfb ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+foreach(_png IN LISTS _workbench_pngs)
+  add_test(NAME gui.workbench.check.${_png}
+           COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_workbench_shots}/${_png}
+                   --size 640x480 --min-colours 100 --min-mesh-fraction 0.05)
+  set_tests_properties(gui.workbench.check.${_png} PROPERTIES
+    FIXTURES_REQUIRED gui_workbench_png TIMEOUT 60)
+endforeach()
+
+# The CI screenshot with a map: kappa1 and its legend on bunny00 from the command line.
+set(_map_png ${CMAKE_CURRENT_BINARY_DIR}/bunny00_kappa1.png)
+add_test(NAME gui.screenshot.map.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_map_png})
+add_test(NAME gui.screenshot.map
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 ${_gui} ${FORMWORK_MESH_DIR}/bunny00.off --map kappa1
+                 --screenshot ${_map_png} --size 800x600)
+add_test(NAME gui.screenshot.map.check
+         COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_map_png}
+                 --size 800x600 --min-colours 200 --min-mesh-fraction 0.05)
+add_test(NAME gui.usage.bad_map
+         COMMAND ${_case} --exit-code 2 --stderr-one-line --stderr-contains=--map
+                 -- ${_gui} ${FORMWORK_MESH_DIR}/bunny00.off --map curl)
+set_tests_properties(gui.screenshot.map.clean PROPERTIES FIXTURES_SETUP gui_map_clean)
+set_tests_properties(gui.screenshot.map PROPERTIES
+  FIXTURES_REQUIRED gui_map_clean FIXTURES_SETUP gui_map_png
+  TIMEOUT 120 RESOURCE_LOCK xvfb ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+set_tests_properties(gui.screenshot.map.check PROPERTIES FIXTURES_REQUIRED gui_map_png TIMEOUT 60)
+set_tests_properties(gui.usage.bad_map PROPERTIES
   TIMEOUT 60 ENVIRONMENT_MODIFICATION "DISPLAY=unset:;QT_QPA_PLATFORM=unset:")

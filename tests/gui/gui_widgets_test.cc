@@ -37,6 +37,7 @@
 #include "mesh_to_vtk.h"
 #include "mesh_view.h"
 #include "screenshot.h"
+#include "workbench_settings.h"
 
 namespace formwork_gui {
 namespace {
@@ -274,6 +275,10 @@ TEST(SaveScreenshot, UnwritablePathThrowsNamingIt) {
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
+  // Settings of this run only: never the user's.
+  QTemporaryDir settings;
+  if (!settings.isValid()) return 1;
+  qputenv(formwork_gui::kSettingsDirVariable, settings.path().toLocal8Bit());
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
   return RUN_ALL_TESTS();
