@@ -65,6 +65,14 @@ std::string Summary(const nlohmann::json& report, const std::string& mode) {
                       number(report["thresholds"]["kink_deg"], "{:g}"));
   text += fmt::format("within thresholds {}% of panels; {} s\n", number(report["within_thresholds_pct"], "{:.1f}"),
                       number(report["seconds"], "{:.2f}"));
+  text += fmt::format("deviation from the reference surface: max {} mm, mean {} mm\n",
+                      number(report["max_deviation_mm"], "{:.3f}"), number(report["mean_deviation_mm"], "{:.3f}"));
+  if (report.contains("creases") && !report["creases"]["edges"].empty()) {
+    const nlohmann::json& c = report["creases"];
+    text += fmt::format("{} crease edges: kink across them {} to {} deg, elsewhere at most {} deg\n", c["edges"].size(),
+                        number(c["crease"]["min_kink_deg"], "{:.3f}"), number(c["crease"]["max_kink_deg"], "{:.3f}"),
+                        number(c["smooth"]["max_kink_deg"], "{:.3f}"));
+  }
   return text;
 }
 

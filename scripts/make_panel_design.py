@@ -20,6 +20,9 @@ Cases (thesis chapter 4 and /work/shared/DATA.md):
   canopy    four Gaussian bumps over 100 x 60 m: generic freeform
   arcs      thesis Fig. 4.5: a strip (one panel high) extruded from a planar curve of
             tangent-continuous circle arcs, one arc per segment, radii 25 down to 5 m
+  crease    thesis Fig. 4.18: a tower facade whose plan is a pointed arch, two cylinder wings
+            of radius 20 m meeting at a vertical crease of 30 degrees; the design lists the
+            crease's layout edges ("creases")
   subd_roof freeform roof over 60 x 40 m with an off-centre courtyard, given as a Catmull-Clark
             control cage (reference = its limit surface, layout = the cage refined --level times,
             the engine evaluates both with OpenSubdiv); no reference or layout OBJ is written.
@@ -39,7 +42,7 @@ import tempfile
 
 import numpy as np
 
-CASES = ("hypar", "cylinder", "plane", "torus", "canopy", "arcs", "cone", "subd_roof")
+CASES = ("hypar", "cylinder", "plane", "torus", "canopy", "arcs", "cone", "subd_roof", "crease")
 
 
 # ------------------------------------------------------------------------------ the surfaces
@@ -86,6 +89,26 @@ def cone_point(u, v):
     around the axis in [0, pi/3], v = distance from the apex along the slope."""
     sa, ca = math.sin(CONE_HALF_ANGLE), math.cos(CONE_HALF_ANGLE)
     return np.stack([v * sa * np.cos(u), v * sa * np.sin(u), CONE_SLANT[1] * ca - v * ca], axis=-1)
+
+
+CREASE_RADIUS = 20.0
+CREASE_ANGLE = math.radians(30.0)  # between the wings' normals at the crease
+CREASE_WING = 10.0                 # arc length of each wing, metres
+CREASE_HEIGHT = 12.0
+
+
+def crease_point(u, v):
+    """Plan: two circle arcs of radius 20 m, mirror images, meeting at the origin where their
+    tangents (and so the facade's normals) differ by 30 degrees; u = signed arc length from the
+    crease in [-10, 10], v = height. Each wing turns away from the other, so the plan is a
+    pointed arch and the crease a vertical ridge."""
+    u = np.asarray(u, dtype=float)
+    s = np.abs(u)
+    h0 = -0.5 * CREASE_ANGLE
+    heading = h0 - s / CREASE_RADIUS
+    x = CREASE_RADIUS * (np.sin(h0) - np.sin(heading))
+    y = CREASE_RADIUS * (np.cos(heading) - np.cos(h0))
+    return np.stack([np.where(u < 0, -x, x), y, np.asarray(v, dtype=float) + 0 * u], axis=-1)
 
 
 # Design keys a case sets beyond the defaults of make_design.
@@ -249,6 +272,17 @@ def build_case(name, size):
                 f"{lo:g} to {hi:g} m from the apex, 60 degree sector, {nv} rings of {nu} panels",
                 "every panel is a patch of one right circular cone: one panel.cone mold (alpha = "
                 "60 degrees, each panel at its own distance from the apex) makes every panel exactly")
+    if name == "crease":
+        wing = panels_for(CREASE_WING, size)
+        nv = panels_for(CREASE_HEIGHT, size)
+        return (crease_point, np.linspace(-CREASE_WING, CREASE_WING, 2 * wing + 1), np.linspace(0, CREASE_HEIGHT, nv + 1),
+                False,
+                f"tower facade with a sharp crease: two cylinder wings of radius {CREASE_RADIUS:g} m, "
+                f"{CREASE_WING:g} m wide each, {CREASE_HEIGHT:g} m high, meeting at a vertical crease of "
+                f"{math.degrees(CREASE_ANGLE):g} degrees, {wing} panel columns per wing",
+                f"every panel is a patch of one cylinder of radius {CREASE_RADIUS:g} m: one panel.cylinder "
+                f"mold makes every panel; across the crease the panels kink by "
+                f"{math.degrees(CREASE_ANGLE):g} degrees, elsewhere by 0")
     raise ValueError(name)
 
 
@@ -492,6 +526,11 @@ def make_design(case, out, panel_size=2.0, perturb_amount=0.0, seed=1, refine_by
         "costs": "glass",
     }
     design.update(CASE_DESIGN_KEYS.get(case, {}))
+    if case == "crease":
+        # The middle column of layout vertices (u = 0) is the crease; quads() numbers vertex
+        # (i, j) as i nv + j.
+        middle = (nu - 1) // 2
+        design["creases"] = {"edges": [[middle * nv + j, middle * nv + j + 1] for j in range(nv - 1)]}
     lengths = edge_lengths(layout_points, layout_faces)
     areas = quad_areas(layout_points, layout_faces)
     write_atomically(paths["reference"], obj_text(reference_points, triangles, header + [

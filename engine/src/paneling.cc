@@ -65,6 +65,16 @@ std::vector<TypeEntry> MakeTypes(const PanelingDesign& design, const PluginRegis
     make(id, fmt::format("panel_types[{}]", k), true);
   }
   if (types.empty()) throw Error(where, "panel_types: is empty");
+  // Types that only per-segment lists allow: known to the steps, not allowed globally.
+  const MoldReuseSpec& reuse = design.mold_reuse;
+  for (size_t i = 0; i < reuse.segment_panel_types.size(); ++i) {
+    for (size_t k = 0; k < reuse.segment_panel_types[i].size(); ++k) {
+      const std::string& id = reuse.segment_panel_types[i][k];
+      if (std::any_of(types.begin(), types.end(), [&](const TypeEntry& t) { return t.id == id; })) continue;
+      make(id, fmt::format("{}[{}]", reuse.segment_panel_types_entry[i], k), true);
+      types.back().allowed = false;
+    }
+  }
   *cubic_type = -1;
   for (size_t t = 0; t < types.size(); ++t) {
     if (types[t].id == kCustomType) *cubic_type = static_cast<int>(t);
@@ -106,7 +116,7 @@ void MakeInteriorPoints(State& state, const PolygonLayout& layout) {
 std::vector<int> TypesByCost(const State& state, int segment) {
   std::vector<int> order;
   for (size_t t = 0; t < state.types.size(); ++t) {
-    if (state.types[t].allowed) order.push_back(static_cast<int>(t));
+    if (TypeAllowed(state, segment, static_cast<int>(t))) order.push_back(static_cast<int>(t));
   }
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return state.types[a].cost.mold + state.PanelCostOf(a, segment) <
@@ -128,19 +138,20 @@ void RefitCheapest(State& state, int segment, const PanelingThresholds& threshol
     return;
   }
   PanelPlacement placement;
-  PlacementMeasure measure;
-  if (FitNewMold(state, state.cubic_type, segment, &placement, &measure)) {
+  Mold mold;
+  if (FallbackMold(state, segment, &mold, &placement)) {
     (*new_panels)[segment].placement = placement;
-    (*new_molds)[segment] = {state.cubic_type, placement.shape, true};
+    (*new_molds)[segment] = mold;
   }
 }
 
 // Adds `mold` to the depot and returns its index; a type without shape parameters has one mold
-// that every panel of the type shares (a plane needs no mold of its own).
-int AdoptMold(State& state, const Mold& mold) {
+// that every panel of the type shares (a plane needs no mold of its own), as far as the
+// mold-reuse restrictions let `segment` join it.
+int AdoptMold(State& state, const Mold& mold, int segment) {
   if (mold.shape.size() == 0) {
     for (size_t k = 0; k < state.molds.size(); ++k) {
-      if (state.molds[k].type == mold.type) return static_cast<int>(k);
+      if (state.molds[k].type == mold.type && MoldAccepts(state, static_cast<int>(k), segment)) return static_cast<int>(k);
     }
   }
   state.molds.push_back(mold);
@@ -176,7 +187,7 @@ int Reinitialize(State& state, const PanelingThresholds& target, const PanelingT
               [&](int f) { RefitCheapest(state, failing[f], current, &new_molds, &new_panels); });
   for (int i : failing) {
     if (new_molds[i].type < 0) continue;
-    state.panels[i] = {AdoptMold(state, new_molds[i]), new_panels[i].placement};
+    state.panels[i] = {AdoptMold(state, new_molds[i], i), new_panels[i].placement};
   }
   state.CompactMolds();
   return static_cast<int>(failing.size());
@@ -241,6 +252,9 @@ PanelingResult MakeResult(const State& state, const PanelingDesign& design) {
     sum += distance;
   }
   result.mean_deviation = network.num_samples() > 0 ? sum / network.num_samples() : 0.0;
+  result.crease_edges = state.creases.edges();
+  result.crease_kink = MakeKinkStatistics(measure.crease_kinks);
+  result.smooth_kink = MakeKinkStatistics(measure.smooth_kinks);
   return result;
 }
 
@@ -261,10 +275,14 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
   state.design = &design;
   state.num_threads = options.num_threads;
   state.types = MakeTypes(design, registry, &state.cubic_type);
+  state.restrictions = MakeSegmentRestrictions(design, state.types);
   const ReferenceSurface reference(design.reference);
   state.reference = &reference;
   state.network = BuildCurveNetwork(reference, design.layout, design.samples_per_edge);
   const int num_samples = state.network.num_samples();
+  state.creases = CreaseSides(design.reference, reference, design.layout, state.network,
+                              DesignCreaseEdges(design, reference, state.network));
+  state.creases.SharpenNormals(design.reference, reference, &state.network);
   const int n = state.num_segments();
   state.d = Eigen::VectorXd::Zero(num_samples);
   state.sample_normals = state.network.normals;
@@ -311,7 +329,7 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
     ParallelFor(state.num_threads, n, [&](int i) { RefitCheapest(state, i, target, &new_molds, &new_panels); });
     for (int i = 0; i < n; ++i) {
       if (new_molds[i].type < 0) throw Error(where, fmt::format("segment {}: no panel type can be fitted to it", i));
-      state.panels[i] = {AdoptMold(state, new_molds[i]), new_panels[i].placement};
+      state.panels[i] = {AdoptMold(state, new_molds[i], i), new_panels[i].placement};
     }
     PanelingStepReport step;
     step.stage = "greedy";

@@ -245,6 +245,7 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
     }
     for (size_t a = 0; a < adjacent.size(); ++a) {
       for (size_t b = a + 1; b < adjacent.size(); ++b) {
+        if (state.creases.Across(l, a, b)) continue;  // a crease: no kink energy (4.4, Fig. 4.18)
         BlockList blocks;
         blocks.Add(&d[l], 1);
         const PanelSlots first = blocks.AddPanel(panels[adjacent[a]], panels[adjacent[a]].mold_shape);

@@ -17,6 +17,7 @@
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
 #include "json_entry.h"
+#include "paneling_features_design.h"
 
 namespace formwork {
 
@@ -150,7 +151,7 @@ PanelingDesign DesignFromJson(const Json& json, const std::string& path) {
   const Entry root(json, path, "");
   root.RequireObject({"description", "reference", "layout", "units", "thresholds", "panel_types",
                       "costs", "weights", "samples_per_edge", "iterations", "schedule",
-                      "continuous_iterations"});
+                      "continuous_iterations", "creases", "mold_reuse"});
   PanelingDesign design;
   design.path = path;
   if (root.Has("description")) root.Child("description").String();
@@ -230,7 +231,8 @@ PanelingDesign DesignFromJson(const Json& json, const std::string& path) {
   if (root.Has("weights")) {
     const Entry weights = root.Child("weights");
     weights.RequireObject({"fit", "div", "kink", "fair", "cen"});
-    if (weights.Has("fit")) design.weights.fit = AtLeastZero(weights.Child("fit"));
+    // E_fit alone ties the network to F: 0 would leave it free to drift (Fig. 4.4 spans 1e-4 to 1e3).
+    if (weights.Has("fit")) design.weights.fit = GreaterThanZero(weights.Child("fit"));
     if (weights.Has("div")) design.weights.div = AtLeastZero(weights.Child("div"));
     if (weights.Has("kink")) design.weights.kink = AtLeastZero(weights.Child("kink"));
     if (weights.Has("fair")) design.weights.fair = AtLeastZero(weights.Child("fair"));
@@ -265,6 +267,7 @@ PanelingDesign DesignFromJson(const Json& json, const std::string& path) {
     design.reference.SetPositions(design.reference.positions() * scale);
     design.layout.positions *= scale;
   }
+  ReadDesignFeatures(root, &design);
   return design;
 }
 

@@ -68,7 +68,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   std::vector<std::vector<Fit>> fits(num_segments);
   std::map<int, int> shapeless_mold;  // type -> candidate index
   for (size_t t = 0; t < state.types.size(); ++t) {
-    if (!state.types[t].allowed || state.types[t].type->num_shape_parameters() != 0) continue;
+    if (!TypeAllowedAnywhere(state, static_cast<int>(t)) || state.types[t].type->num_shape_parameters() != 0) continue;
     int index = -1;
     for (size_t k = 0; k < candidates.size(); ++k) {
       if (candidates[k].type == static_cast<int>(t)) index = static_cast<int>(k);
@@ -87,7 +87,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   std::vector<std::vector<NewFit>> new_fits(num_segments);
   ParallelFor(state.num_threads, num_segments, [&](int i) {
     for (size_t t = 0; t < state.types.size(); ++t) {
-      if (!state.types[t].allowed) continue;
+      if (!TypeAllowed(state, i, static_cast<int>(t))) continue;
       Fit fit;
       PlacementMeasure measure;
       if (!FitNewMold(state, static_cast<int>(t), i, &fit.placement, &measure)) continue;
@@ -186,7 +186,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
     for (size_t m = 0; m < matches[i].size(); ++m) {
       const PanelMoldMatch& match = matches[i][m];
       const bool known = std::any_of(fits[i].begin(), fits[i].end(), [&](const Fit& f) { return f.mold == match.mold; });
-      if (known) continue;
+      if (known || !TypeAllowed(state, i, candidates[match.mold].type)) continue;
       ++pruned_pairs[i];
       const Mold& mold = candidates[match.mold];
       const PanelType& type = *state.types[mold.type].type;
@@ -226,19 +226,23 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   SetCoverProblem problem;
   problem.units.assign(num_segments, 1.0);
   if (per_area) problem.units = state.network.segment_areas;
-  problem.sets.resize(candidates.size());
+  std::vector<SetCoverSet> costs(candidates.size());
   for (size_t k = 0; k < candidates.size(); ++k) {
     const PanelCost& cost = state.types[candidates[k].type].cost;
-    problem.sets[k].set_cost = cost.mold;
-    problem.sets[k].element_cost =
-        per_area && !cost.panel_per_square_metre ? cost.panel / mean_area : cost.panel;
+    costs[k].set_cost = cost.mold;
+    costs[k].element_cost = per_area && !cost.panel_per_square_metre ? cost.panel / mean_area : cost.panel;
   }
+  std::vector<std::vector<int>> candidate_segments(candidates.size());
   for (int i = 0; i < num_segments; ++i) {
     std::sort(fits[i].begin(), fits[i].end(), [](const Fit& a, const Fit& b) { return a.mold < b.mold; });
     fits[i].erase(std::unique(fits[i].begin(), fits[i].end(), [](const Fit& a, const Fit& b) { return a.mold == b.mold; }),
                   fits[i].end());
-    for (const Fit& fit : fits[i]) problem.sets[fit.mold].elements.push_back(i);
+    for (const Fit& fit : fits[i]) candidate_segments[fit.mold].push_back(i);
   }
+  // The sets keep the mold-reuse restrictions: one per candidate and zone, copies with a
+  // capacity under a panel limit (paneling_restrictions.h); set_candidate maps them back.
+  std::vector<int> set_candidate;
+  AddRestrictedSets(state, candidate_segments, costs, &problem, &set_candidate);
   const SetCoverSolution greedy = GreedySetCover(problem);
   std::vector<int> depot;
   for (const SetCoverChoice& choice : greedy.chosen) depot.push_back(choice.set);
@@ -248,10 +252,14 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
     }
     return nullptr;
   };
-  const SetCoverSolution gathered = GatherSetCover(problem, depot, [&](int i, int mold) {
-    const Fit* fit = find_fit(i, mold);
+  const SetCoverTieKey tie_key = [&](int i, int set) {
+    const Fit* fit = find_fit(i, set_candidate[set]);
     return fit ? fit->max_divergence : std::numeric_limits<double>::infinity();
-  });
+  };
+  // With a panel limit the gather step must keep the capacities, so it starts from the greedy
+  // assignment instead of reassigning from scratch.
+  const SetCoverSolution gathered = state.restrictions.max_panels > 0 ? GatherSetCoverFrom(problem, greedy, tie_key)
+                                                                      : GatherSetCover(problem, depot, tie_key);
 
   // The new depot and assignments; uncovered segments get their own best-fit cubic.
   std::vector<Mold> molds;
@@ -261,14 +269,14 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
     const int set = gathered.assignment[i];
     if (set < 0) continue;
     auto [it, inserted] = depot_index.emplace(set, static_cast<int>(molds.size()));
-    if (inserted) molds.push_back(candidates[set]);
+    if (inserted) molds.push_back(candidates[set_candidate[set]]);
     panels[i].mold = it->second;
-    panels[i].placement = find_fit(i, set)->placement;
+    panels[i].placement = find_fit(i, set_candidate[set])->placement;
   }
   for (int i : gathered.uncovered) {
     Panel panel;
-    PlacementMeasure measure;
-    if (!FitNewMold(state, state.cubic_type, i, &panel.placement, &measure)) {
+    Mold fallback;
+    if (!FallbackMold(state, i, &fallback, &panel.placement)) {
       // No cubic either (degenerate samples): keep the segment's previous panel and mold.
       panel.placement = state.panels[i].placement;
       Mold previous = state.molds[state.panels[i].mold];
@@ -276,7 +284,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
       molds.push_back(previous);
     } else {
       panel.mold = static_cast<int>(molds.size());
-      molds.push_back({state.cubic_type, panel.placement.shape, true});
+      molds.push_back(fallback);
     }
     panels[i] = panel;
   }

@@ -167,6 +167,19 @@ Eigen::Vector3d HsvToRgb(double h, double s, double v) {
   return rgb + Eigen::Vector3d::Constant(v - c);
 }
 
+// Sharp features: the crease edges, and the kink statistics of the panel pairs with a crease
+// between them and of the others, apart (across a crease no kink threshold applies).
+nlohmann::json CreaseReportJson(const PanelingResult& result) {
+  nlohmann::json edges = nlohmann::json::array();
+  for (const LayoutEdge& edge : result.crease_edges) edges.push_back({edge[0], edge[1]});
+  auto statistics = [](const KinkStatistics& k) {
+    return nlohmann::json{{"pairs", k.pairs}, {"min_kink_deg", Number(k.min * kDegreesPerRadian)},
+                          {"max_kink_deg", Number(k.max * kDegreesPerRadian)},
+                          {"mean_kink_deg", Number(k.mean * kDegreesPerRadian)}};
+  };
+  return {{"edges", edges}, {"crease", statistics(result.crease_kink)}, {"smooth", statistics(result.smooth_kink)}};
+}
+
 }  // namespace
 
 std::string PanelingModeName(PanelingMode mode) {
@@ -242,6 +255,7 @@ nlohmann::json PanelingReportJson(const PanelingResult& result, const PanelingDe
   report["within_thresholds_pct"] = Number(result.within_thresholds_pct);
   report["max_deviation_mm"] = Number(result.max_deviation * kMillimetresPerMetre);
   report["mean_deviation_mm"] = Number(result.mean_deviation * kMillimetresPerMetre);
+  report["creases"] = CreaseReportJson(result);
   report["samples"] = result.num_samples;
   report["pruning_share"] = Number(result.pruning_share);
   report["selected"] = result.selected;

@@ -21,6 +21,13 @@ SegmentGeometry State::Geometry(int segment) const {
     const int l = loop[k];
     geometry.points.row(k) = network.rest.row(l) + d[l] * network.normals.row(l);
     geometry.normals.row(k) = sample_normals.row(l);
+    if (creases.OnCrease(l)) {
+      // Across a crease the panels' normals need not agree: each side registers against F's
+      // normal on its own side, not the mean of both.
+      const std::vector<int>& segments = network.sample_segments[l];
+      const size_t side = std::find(segments.begin(), segments.end(), segment) - segments.begin();
+      geometry.normals.row(k) = creases.SideNormal(l, side).transpose();
+    }
   }
   geometry.barycenter = geometry.points.colwise().mean().transpose();
   return geometry;
@@ -158,6 +165,12 @@ SolutionMeasure MeasureSolution(const State& state) {
       for (size_t b = a + 1; b < f.size(); ++b) {
         const double kink = std::acos(std::clamp(f[a].normal.dot(f[b].normal), -1.0, 1.0));
         const double gap = (f[a].point - f[b].point).norm();
+        if (state.creases.Across(l, a, b)) {  // no kink threshold across a crease
+          measure.crease_kinks.push_back(kink);
+          for (int panel : {f[a].panel, f[b].panel}) measure.max_gap[panel] = std::max(measure.max_gap[panel], gap);
+          continue;
+        }
+        measure.smooth_kinks.push_back(kink);
         for (int panel : {f[a].panel, f[b].panel}) {
           measure.max_kink[panel] = std::max(measure.max_kink[panel], kink);
           measure.max_gap[panel] = std::max(measure.max_gap[panel], gap);

@@ -11,11 +11,13 @@
 
 #include <Eigen/Core>
 
+#include "formwork/crease_detection.h"
 #include "formwork/curve_network.h"
 #include "formwork/panel_registration.h"
 #include "formwork/panel_type.h"
 #include "formwork/paneling.h"
 #include "formwork/reference_surface.h"
+#include "paneling_restrictions.h"
 
 namespace formwork::paneling {
 
@@ -23,7 +25,9 @@ struct TypeEntry {
   std::string id;
   std::unique_ptr<PanelType> type;
   PanelCost cost;
-  bool allowed = true;  ///< false only for panel.cubic when it serves custom molds alone
+  /// On the design's panel_types: false for panel.cubic when it serves custom molds alone, and
+  /// for types only per-segment lists allow (TypeAllowed).
+  bool allowed = true;
 };
 
 struct Mold {
@@ -53,6 +57,8 @@ struct State {
   RegistrationWeights weights;
   PanelingWeights global_weights;
   int num_threads = 2;
+  CreaseSides creases;                ///< sharp features: no kink threshold or energy across them
+  SegmentRestrictions restrictions;   ///< mold-reuse restrictions the discrete step keeps
 
   int num_segments() const { return network.num_segments(); }
   const PanelType& TypeOf(int panel) const { return *types[molds[panels[panel].mold].type].type; }
@@ -82,6 +88,9 @@ void ParallelFor(int num_threads, int n, const std::function<void(int)>& body);
 
 /// Per-sample and per-panel quality of the current solution.
 struct SolutionMeasure {
+  /// Kink angles of every pair of panels at a sample, split by whether a crease separates the
+  /// two (those count in no kink statistic below).
+  std::vector<double> crease_kinks, smooth_kinks;
   std::vector<double> max_divergence, max_kink, max_gap;  ///< per panel
   Eigen::MatrixX3d panel_normals_mean;  ///< L x 3: mean of the adjacent panels' normals
 };

@@ -88,6 +88,9 @@ void ValidateSetCoverProblem(const SetCoverProblem& problem) {
     const SetCoverSet& set = problem.sets[k];
     CheckCost(set.set_cost, SetName(k), "set_cost");
     CheckCost(set.element_cost, SetName(k), "element_cost");
+    if (set.capacity < 0) {
+      throw Error(SetName(k), "capacity is negative (" + std::to_string(set.capacity) + ")");
+    }
     for (int e : set.elements) {
       if (e < 0 || e >= n) {
         throw Error(SetName(k), "element " + std::to_string(e) + " is out of range (" +
@@ -127,10 +130,31 @@ SetCoverSolution GreedySetCover(const SetCoverProblem& problem) {
     for (int e : problem.sets[k].elements) units[k] += problem.units[e];
     count[k] = static_cast<int>(problem.sets[k].elements.size());
   }
+  std::vector<int> assignment(n, -1);
+  // The unassigned elements a set with a capacity would take: the `capacity` largest units.
+  auto capped = [&](int k) {
+    std::vector<int> open;
+    for (int e : problem.sets[k].elements) {
+      if (assignment[e] == -1) open.push_back(e);
+    }
+    const size_t keep = std::min(open.size(), static_cast<size_t>(problem.sets[k].capacity));
+    std::partial_sort(open.begin(), open.begin() + static_cast<std::ptrdiff_t>(keep), open.end(), [&](int a, int b) {
+      return problem.units[a] != problem.units[b] ? problem.units[a] > problem.units[b] : a < b;
+    });
+    open.resize(keep);
+    return open;
+  };
   auto current = [&](int k) {
     const SetCoverSet& set = problem.sets[k];
-    return Candidate{PerUnitCost(set, units[k]), units[k],
-                     set.set_cost + set.element_cost * units[k], count[k], k, version[k]};
+    double u = units[k];
+    int c = count[k];
+    if (set.capacity > 0 && c > set.capacity) {
+      // Only what the set may take counts; this too only gets worse as elements are taken.
+      u = 0;
+      for (int e : capped(k)) u += problem.units[e];
+      c = set.capacity;
+    }
+    return Candidate{PerUnitCost(set, u), u, set.set_cost + set.element_cost * u, c, k, version[k]};
   };
 
   std::priority_queue<Candidate, std::vector<Candidate>, WorseFirst> heap;
@@ -139,7 +163,6 @@ SetCoverSolution GreedySetCover(const SetCoverProblem& problem) {
   }
 
   SetCoverSolution solution;
-  solution.assignment.assign(n, -1);
   while (!heap.empty()) {
     const Candidate top = heap.top();
     heap.pop();
@@ -151,9 +174,10 @@ SetCoverSolution GreedySetCover(const SetCoverProblem& problem) {
     }
     std::vector<int> taken;
     taken.reserve(count[k]);
-    for (int e : problem.sets[k].elements) {
-      if (solution.assignment[e] != -1) continue;
-      solution.assignment[e] = k;
+    const bool limited = problem.sets[k].capacity > 0 && count[k] > problem.sets[k].capacity;
+    for (int e : limited ? capped(k) : problem.sets[k].elements) {
+      if (assignment[e] != -1) continue;
+      assignment[e] = k;
       taken.push_back(e);
       for (int i = row_start[e]; i < row_start[e + 1]; ++i) {
         const int other = containing[i];
@@ -169,6 +193,7 @@ SetCoverSolution GreedySetCover(const SetCoverProblem& problem) {
     solution.chosen.push_back(MakeChoice(problem, k, std::move(taken)));
     solution.total_cost += solution.chosen.back().cost;
   }
+  solution.assignment = std::move(assignment);
   for (int e = 0; e < n; ++e) {
     if (solution.assignment[e] == -1) solution.uncovered.push_back(e);
   }
@@ -217,6 +242,87 @@ SetCoverSolution GatherSetCover(const SetCoverProblem& problem, const std::vecto
     }
   }
 
+  std::vector<std::vector<int>> assigned(m);
+  for (int e = 0; e < n; ++e) {
+    if (solution.assignment[e] == -1) {
+      solution.uncovered.push_back(e);
+    } else {
+      assigned[solution.assignment[e]].push_back(e);
+    }
+  }
+  for (int k : depot) {
+    if (assigned[k].empty()) continue;
+    solution.chosen.push_back(MakeChoice(problem, k, std::move(assigned[k])));
+    solution.total_cost += solution.chosen.back().cost;
+  }
+  return solution;
+}
+
+SetCoverSolution GatherSetCoverFrom(const SetCoverProblem& problem, const SetCoverSolution& start,
+                                    const SetCoverTieKey& tie_key) {
+  ValidateSetCoverProblem(problem);
+  const int n = static_cast<int>(problem.units.size());
+  const int m = static_cast<int>(problem.sets.size());
+  if (static_cast<int>(start.assignment.size()) != n) {
+    throw Error("start", "has " + std::to_string(start.assignment.size()) + " assignments, expected " +
+                             std::to_string(n));
+  }
+  std::vector<int> depot;
+  std::vector<char> in_depot(m, 0);
+  for (const SetCoverChoice& choice : start.chosen) {
+    if (choice.set < 0 || choice.set >= m || in_depot[choice.set]) {
+      throw Error("start", "chosen set " + std::to_string(choice.set) + " is out of range or repeated");
+    }
+    in_depot[choice.set] = 1;
+    depot.push_back(choice.set);
+  }
+  std::vector<int> load(m, 0);
+  for (int e = 0; e < n; ++e) {
+    const int k = start.assignment[e];
+    if (k == -1) continue;
+    if (k < 0 || k >= m || !in_depot[k]) {
+      throw Error("start", "assignment[" + std::to_string(e) + "] is not a chosen set");
+    }
+    ++load[k];
+  }
+  for (int k : depot) {
+    if (problem.sets[k].capacity > 0 && load[k] > problem.sets[k].capacity) {
+      throw Error("start", SetName(k) + " holds " + std::to_string(load[k]) + " elements, over its capacity " +
+                               std::to_string(problem.sets[k].capacity));
+    }
+  }
+  std::vector<std::vector<int>> depot_sets_of(n);  // element -> depot sets containing it, ascending
+  for (int k = 0; k < m; ++k) {
+    if (!in_depot[k]) continue;
+    for (int e : problem.sets[k].elements) depot_sets_of[e].push_back(k);
+  }
+  SetCoverSolution solution;
+  solution.assignment = start.assignment;
+  auto cost_of = [&](int e, int k) { return problem.sets[k].element_cost * problem.units[e]; };
+  for (int e = 0; e < n; ++e) {
+    int& best = solution.assignment[e];
+    if (best == -1) continue;
+    const int from = best;
+    for (int k : depot_sets_of[e]) {
+      if (k == best) continue;
+      if (problem.sets[k].capacity > 0 && load[k] >= problem.sets[k].capacity) continue;
+      const double mine = cost_of(e, k), theirs = cost_of(e, best);
+      bool wins = mine < theirs;
+      if (!wins && mine == theirs) {
+        if (tie_key) {
+          const double a = tie_key(e, k), b = tie_key(e, best);
+          wins = a < b || (!(b < a) && k < best);
+        } else {
+          wins = k < best;
+        }
+      }
+      if (wins) best = k;
+    }
+    if (best != from) {
+      --load[from];
+      ++load[best];
+    }
+  }
   std::vector<std::vector<int>> assigned(m);
   for (int e = 0; e < n; ++e) {
     if (solution.assignment[e] == -1) {

@@ -202,3 +202,23 @@ def test_rejects_bad_options(tmp_path):
     assert run("sphere", "--out", tmp_path).returncode != 0
     result = run("plane", "--out", tmp_path, "--panel-size", "0")
     assert result.returncode == 1 and "--panel-size must be > 0" in result.stderr
+
+
+def test_crease_case_is_two_cylinders_meeting_at_the_listed_edges(tmp_path):
+    _, design, (layout_points, layout_faces), (reference_points, _) = generate(tmp_path, "crease")
+    assert len(layout_faces) == 60  # 2 wings x 5 columns x 6 rows at 2 m
+    # Each wing lies on a cylinder of radius 20 m about a vertical axis; the two axes are mirror
+    # images, placed so the wings' tangents at x = 0 differ by 30 degrees.
+    h0 = -math.radians(15)
+    for points in (layout_points, reference_points):
+        centre = np.where(points[:, :1] >= 0, [[20 * math.sin(h0), -20 * math.cos(h0)]],
+                          [[-20 * math.sin(h0), -20 * math.cos(h0)]])
+        assert np.abs(np.hypot(*(points[:, :2] - centre).T) - 20).max() < 1e-9
+    # The listed creases are the vertical line x = 0, bottom to top, every one a layout edge.
+    edges = design["creases"]["edges"]
+    assert len(edges) == 6
+    layout_edges = {tuple(sorted((f[k], f[(k + 1) % 4]))) for f in layout_faces for k in range(4)}
+    for a, b in edges:
+        assert tuple(sorted((a, b))) in layout_edges
+        assert abs(layout_points[a, 0]) < 1e-12 and abs(layout_points[b, 0]) < 1e-12
+    assert sorted(layout_points[[e[0] for e in edges] + [edges[-1][1]], 2]) == pytest.approx([0, 2, 4, 6, 8, 10, 12])

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "formwork/crease_detection.h"
 #include "formwork/paneling_design.h"
 #include "formwork/plugin_registry.h"
 
@@ -114,6 +115,10 @@ struct PanelingResult {
   /// to F (closest points on F by an AABB tree).
   double max_deviation = 0.0, mean_deviation = 0.0;
   int num_samples = 0;              ///< curve-network samples L
+  /// Sharp features (crease_detection.h): the crease edges used (listed and detected), and the
+  /// kink angles of the pairs of panels at a sample with a crease between them and without.
+  std::vector<LayoutEdge> crease_edges;
+  KinkStatistics crease_kink, smooth_kink;
   /// Over all discrete steps: pairs after pruning / pairs considered.
   double pruning_share = 0.0;
   double seconds = 0.0;

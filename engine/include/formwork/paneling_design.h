@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "formwork/mesh.h"
+#include "formwork/paneling_features.h"
 
 namespace formwork {
 
@@ -92,6 +93,9 @@ struct PanelingDesign {
   double kink_start_offset = 5.0 * M_PI / 180.0;
   /// Maximum Gauss-Newton iterations of one continuous step.
   int continuous_iterations = 15;
+  /// Sharp features and mold-reuse restrictions (thesis 4.4; paneling_features.h).
+  CreaseSpec creases;
+  MoldReuseSpec mold_reuse;
 };
 
 /// Reads and checks a design file (docs/paneling.md); relative paths are relative to the design

@@ -20,6 +20,11 @@ struct SetCoverSet {
   /// c_element^k >= 0, finite: paid per unit of every element assigned to the set (panel cost
   /// per square metre, or per panel when units are 1).
   double element_cost = 0.0;
+  /// Most elements the set may be assigned (a mold's panel limit); 0: no limit. A set with a
+  /// capacity is ranked by the units of the `capacity` largest of its unassigned elements and,
+  /// when chosen, takes those (larger units first, then lower index). Two sets with the same
+  /// elements stand for two copies of a mold.
+  int capacity = 0;
 };
 
 /// The problem of A.2.1: cover every element by exactly one chosen set that contains it. The
@@ -96,6 +101,16 @@ using SetCoverTieKey = std::function<double(int element, int set)>;
 /// (30 sets)" / "depot[3]: set 7 appears twice".
 SetCoverSolution GatherSetCover(const SetCoverProblem& problem, const std::vector<int>& depot,
                                 const SetCoverTieKey& tie_key = {});
+
+/// Gather step that keeps capacities: starting from `start` (a solution of `problem` whose
+/// chosen sets are the depot, e.g. GreedySetCover's, within every set's capacity), moves each
+/// element in ascending order to the depot set containing it with the lowest element cost that
+/// still has room, if that is cheaper than where it is (equal costs: the smaller `tie_key`,
+/// then the lower set index). Never uncovers an element, never exceeds a capacity, never raises
+/// the total cost; depot sets left without elements are dropped. Throws formwork::Error for an
+/// invalid problem or a `start` that does not fit it.
+SetCoverSolution GatherSetCoverFrom(const SetCoverProblem& problem, const SetCoverSolution& start,
+                                    const SetCoverTieKey& tie_key = {});
 
 /// Cost (eq. A.17 summed) of an assignment: `assignment` has #elements entries, each -1 (left
 /// out) or a set that contains the element; every set used is paid once. Throws formwork::Error
