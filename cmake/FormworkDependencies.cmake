@@ -59,6 +59,16 @@ target_link_libraries(formwork_flann INTERFACE PkgConfig::LZ4)
 # libstb.so, found through its .pc file.
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
+# OpenSubdiv 3.5 (limit surfaces of subdivision cages, engine/src/subdivision_surface.cc only):
+# Debian's CMake config names a static libosdCPU.a that the package does not ship, so the header
+# folder and the shared libosdCPU are found directly.
+find_path(FORMWORK_OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+find_library(FORMWORK_OSDCPU_LIBRARY NAMES osdCPU REQUIRED)
+add_library(formwork_opensubdiv SHARED IMPORTED)
+set_target_properties(formwork_opensubdiv PROPERTIES
+  IMPORTED_LOCATION ${FORMWORK_OSDCPU_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${FORMWORK_OPENSUBDIV_INCLUDE_DIR})
+
 # CGAL last: its finder prepends its own find-modules to CMAKE_MODULE_PATH, which breaks plain
 # find_package calls made after it. Header-only; used only inside engine/src/image_mesh.cc (its
 # translation units are slow and large to compile).

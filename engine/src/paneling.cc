@@ -276,7 +276,8 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
   state.num_threads = options.num_threads;
   state.types = MakeTypes(design, registry, &state.cubic_type);
   state.restrictions = MakeSegmentRestrictions(design, state.types);
-  const ReferenceSurface reference(design.reference);
+  const ReferenceSurface reference = design.limit_surface ? ReferenceSurface(design.limit_surface)
+                                                       : ReferenceSurface(design.reference);
   state.reference = &reference;
   state.network = BuildCurveNetwork(reference, design.layout, design.samples_per_edge);
   const int num_samples = state.network.num_samples();

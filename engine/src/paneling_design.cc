@@ -17,6 +17,7 @@
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
 #include "json_entry.h"
+#include "paneling_design_subdivision.h"
 #include "paneling_features_design.h"
 
 namespace formwork {
@@ -258,12 +259,19 @@ PanelingDesign DesignFromJson(const Json& json, const std::string& path) {
 
   const fs::path base = path.empty() ? fs::path() : fs::path(path).parent_path();
   const Entry reference = root.Child("reference");
-  const std::string reference_path = ResolvePath(reference, base);
   const Entry layout = root.Child("layout");
-  const std::string layout_path = ResolvePath(layout, base);
-  design.reference = reference.Select([&] { return ReadMesh(reference_path); });
-  design.layout = layout.Select([&] { return ReadPolygonLayout(layout_path); });
-  if (scale != 1.0) {
+  const bool subdivision = reference.value().is_object() || layout.value().is_object();
+  if (subdivision) {
+    // A subdivision cage and/or a layout refined from it, read in metres
+    // (paneling_design_subdivision.cc).
+    ReadSubdivisionReference(reference, layout, base, scale, &design);
+  } else {
+    const std::string reference_path = ResolvePath(reference, base);
+    const std::string layout_path = ResolvePath(layout, base);
+    design.reference = reference.Select([&] { return ReadMesh(reference_path); });
+    design.layout = layout.Select([&] { return ReadPolygonLayout(layout_path); });
+  }
+  if (scale != 1.0 && !subdivision) {
     design.reference.SetPositions(design.reference.positions() * scale);
     design.layout.positions *= scale;
   }

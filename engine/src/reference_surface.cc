@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "formwork/reference_surface.h"
 
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <map>
 #include <vector>
 
 #include <CGAL/AABB_traits.h>
@@ -9,6 +13,7 @@
 #include <CGAL/Simple_cartesian.h>
 
 #include "formwork/error.h"
+#include "formwork/subdivision_surface.h"
 
 namespace formwork {
 namespace {
@@ -63,6 +68,11 @@ ReferenceSurface::ReferenceSurface(const Mesh& mesh) : tree_(std::make_unique<Tr
   diagonal_ = (positions.colwise().maxCoeff() - positions.colwise().minCoeff()).norm();
 }
 
+ReferenceSurface::ReferenceSurface(std::shared_ptr<const SubdivisionSurface> limit)
+    : ReferenceSurface(limit ? limit->tessellation().mesh : throw Error("reference surface", "no subdivision surface")) {
+  limit_ = std::move(limit);
+}
+
 ReferenceSurface::~ReferenceSurface() = default;
 ReferenceSurface::ReferenceSurface(ReferenceSurface&&) noexcept = default;
 ReferenceSurface& ReferenceSurface::operator=(ReferenceSurface&&) noexcept = default;
@@ -89,7 +99,68 @@ SurfaceFoot ReferenceSurface::Closest(const Eigen::Vector3d& query) const {
                                        wc * t.vertex_normals.row(t.corners(face, 2)).transpose();
   const double norm = interpolated.norm();
   foot.normal = norm > 1e-12 ? Eigen::Vector3d(interpolated / norm) : Eigen::Vector3d(t.face_normals.row(face));
-  return foot;
+  return limit_ ? ClosestOnLimit(query, foot) : foot;
+}
+
+SurfaceFoot ReferenceSurface::ClosestOnLimit(const Eigen::Vector3d& query, const SurfaceFoot& start) const {
+  const Tree& t = *tree_;
+  const LimitTessellation& tessellation = limit_->tessellation();
+  // The limit point with the parameters of the tessellation point nearest to the query is at
+  // most start.distance + deviation away, and every limit point that close has a tessellation
+  // point within the deviation of it: the candidates are the triangles meeting the box of
+  // half-size start.distance + 2 deviation (deviation with a safety factor of 2, since it is
+  // measured at a few points per triangle).
+  const double reach = start.distance + 4.0 * tessellation.max_deviation + 1e-9 * limit_->diagonal();
+  const CGAL::Bbox_3 box(query.x() - reach, query.y() - reach, query.z() - reach, query.x() + reach,
+                         query.y() + reach, query.z() + reach);
+  std::vector<Primitive::Id> hits;
+  t.tree.all_intersected_primitives(box, std::back_inserter(hits));
+  // Per ptex face, the start on its nearest candidate triangle: the parameters of the closest
+  // point of that triangle, interpolated barycentrically from its corners.
+  struct Start {
+    double distance;
+    Eigen::Vector2d uv;
+  };
+  std::map<int, Start> starts;
+  const Kernel::Point_3 q = ToPoint(query);
+  const auto project = Kernel().construct_projected_point_3_object();
+  for (const Primitive::Id& id : hits) {
+    const int triangle = static_cast<int>(id - t.triangles.cbegin());
+    const int face = t.faces[triangle];
+    const Kernel::Point_3 c = project(*id, q);
+    const Eigen::Vector3d p(c.x(), c.y(), c.z());
+    const double distance = (p - query).norm();
+    const int ptex = tessellation.triangle_faces[face];
+    auto found = starts.find(ptex);
+    if (found != starts.end() && found->second.distance <= distance) continue;
+    const Eigen::Vector3d a = t.positions.row(t.corners(face, 0)), b = t.positions.row(t.corners(face, 1)),
+                          e = t.positions.row(t.corners(face, 2));
+    const Eigen::Vector3d n = (b - a).cross(e - a);
+    const double wa = (e - b).cross(p - b).dot(n) / n.squaredNorm();
+    const double wb = (a - e).cross(p - e).dot(n) / n.squaredNorm();
+    const double wc = 1.0 - wa - wb;
+    const auto& uv = tessellation.triangle_parameters.row(face);
+    starts[ptex] = {distance, Eigen::Vector2d(wa * uv[0] + wb * uv[2] + wc * uv[4], wa * uv[1] + wb * uv[3] + wc * uv[5])};
+  }
+  SurfaceFoot best = start;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (const auto& [ptex, s] : starts) {
+    const LimitFoot foot = limit_->ClosestOnFace(query, ptex, s.uv[0], s.uv[1]);
+    if (foot.distance < best.distance) {
+      best.point = foot.point;
+      best.normal = foot.normal;
+      best.distance = foot.distance;
+      best.ptex_face = foot.ptex_face;
+      best.u = foot.u;
+      best.v = foot.v;
+    }
+  }
+  if (!std::isfinite(best.distance)) return start;  // no candidate: cannot happen (start's own triangle)
+  // The tessellation triangle nearest to the limit foot, for callers that interpolate over the
+  // tessellation mesh.
+  const auto hit = t.tree.closest_point_and_primitive(ToPoint(best.point));
+  best.face = t.faces[static_cast<int>(hit.second - t.triangles.cbegin())];
+  return best;
 }
 
 }  // namespace formwork

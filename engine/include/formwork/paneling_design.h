@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@
 #include "formwork/paneling_features.h"
 
 namespace formwork {
+
+class SubdivisionSurface;
 
 /// A polygon mesh as read from a file: the panel layout. Faces are vertex loops (>= 3 distinct
 /// vertices, any order of orientation per face); T-junctions are vertices that lie on another
@@ -78,6 +81,10 @@ struct PanelingThresholds {
 struct PanelingDesign {
   std::string path;                  ///< the design file ("" when built in code)
   Mesh reference;                    ///< F, metres
+  /// F as the limit surface of a subdivision cage ("reference": {"cage": ...}), which closest
+  /// points are computed on; `reference` is then its tessellation (display, counts, per-vertex
+  /// fields). Null for a triangle-mesh reference.
+  std::shared_ptr<const SubdivisionSurface> limit_surface;
   PolygonLayout layout;              ///< segments, on F
   PanelingThresholds thresholds;     ///< target (epsilon, delta)
   std::vector<std::string> panel_types;  ///< ids, in the file's order
