@@ -222,3 +222,38 @@ def test_crease_case_is_two_cylinders_meeting_at_the_listed_edges(tmp_path):
         assert tuple(sorted((a, b))) in layout_edges
         assert abs(layout_points[a, 0]) < 1e-12 and abs(layout_points[b, 0]) < 1e-12
     assert sorted(layout_points[[e[0] for e in edges] + [edges[-1][1]], 2]) == pytest.approx([0, 2, 4, 6, 8, 10, 12])
+
+
+def test_subd_roof_writes_a_catmull_clark_cage_and_a_refined_layout(tmp_path):
+    result = run("subd_roof", "--out", tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "subd_roof: 608 panels" in result.stdout
+    design = json.loads((tmp_path / "subd_roof.json").read_text())
+    assert design["reference"]["scheme"] == "catmull-clark"
+    assert design["layout"] == {"subdivision_level": 2}
+    points, faces = read_obj(tmp_path / design["reference"]["cage"])
+    # An 8 x 5 grid of 7.5 x 8 m cells (2 m panels x 2^2) less the two courtyard cells; every
+    # vertex used, all quads, each refined into 16 panels.
+    assert len(faces) == 38 and all(len(f) == 4 for f in faces)
+    assert len(faces) * 4 ** 2 == 608
+    assert sorted({i for f in faces for i in f}) == list(range(len(points)))
+    assert points[:, 0].min() == -30 and points[:, 0].max() == 30
+    assert points[:, 1].min() == -20 and points[:, 1].max() == 20
+    # Consistently oriented (counter-clockwise from above) and manifold: every directed edge
+    # once, every undirected edge on one or two faces.
+    directed = [(f[k], f[(k + 1) % 4]) for f in faces for k in range(4)]
+    assert len(set(directed)) == len(directed)
+    for f in faces:
+        p = points[f]
+        assert np.cross(p[1] - p[0], p[2] - p[0])[2] > 0
+    # The courtyard: an inner boundary, so more boundary edges than the outer 2 (8 + 5).
+    undirected = {}
+    for a, b in directed:
+        undirected.setdefault(tuple(sorted((a, b))), []).append((a, b))
+    boundary = [e for e, uses in undirected.items() if len(uses) == 1]
+    assert len(boundary) == 2 * (8 + 5) + 2 * (2 + 1)
+    # The larger case: about 8,000 panels at 0.54 m; another level refines a coarser cage.
+    big = run("subd_roof", "--out", tmp_path / "big", "--panel-size", "0.54")
+    assert big.returncode == 0 and "subd_roof: 8192 panels" in big.stdout
+    assert run("subd_roof", "--out", tmp_path).returncode == 1  # refuses to overwrite
+    assert run("subd_roof", "--out", tmp_path / "bad", "--level", "9").returncode == 1
