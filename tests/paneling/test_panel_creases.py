@@ -97,7 +97,7 @@ def test_without_the_crease_the_fold_is_rounded_off_by_leaving_the_surface(case,
     assert report["creases"]["edges"] == [] and report["creases"]["crease"]["pairs"] == 0
     # Held to a 3 degree kink everywhere, the paneling removes the 30 degree fold: the panels
     # meet the threshold across it only because the continuous step moves the curve network far
-    # off F (measured: 184 mm at most, 96 mm on average), while with the crease marked the
+    # off F (measured: 184 mm at most, 95 mm on average), while with the crease marked the
     # network stays on F.
     assert report["max_kink_deg"] <= KINK_DEG + 1e-9
     assert report["max_deviation_mm"] > 50
