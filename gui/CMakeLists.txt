@@ -22,6 +22,8 @@ add_library(formwork_gui_core STATIC
   mesh_to_vtk.cc
   mesh_view.cc
   open_file.cc
+  parameter_form.cc
+  python_console_echo.cc
   screenshot.cc
   trackball_style.cc)
 # The workbench backbone: document and undo, settings, maps and their docks (docs/gui.md).
@@ -38,6 +40,13 @@ target_link_libraries(formwork_gui_core PUBLIC formwork_engine Qt5::Widgets Qt5:
 # QT_NO_KEYWORDS: Qt's `slots` macro breaks Python.h, and an embedded console may join later.
 target_compile_definitions(formwork_gui_core PUBLIC QT_NO_KEYWORDS)
 target_compile_options(formwork_gui_core PRIVATE -Wall -Wextra)
+# The Python console dock and formwork.gui, with the embedded interpreter when the Python module
+# is built; without it the console is simply absent (FORMWORK_GUI_HAVE_PYTHON undefined).
+if(TARGET formwork_python_embed)
+  target_sources(formwork_gui_core PRIVATE python_console.cc python_console_module.cc)
+  target_link_libraries(formwork_gui_core PUBLIC formwork_python_embed PRIVATE pybind11::embed)
+  target_compile_definitions(formwork_gui_core PUBLIC FORMWORK_GUI_HAVE_PYTHON)
+endif()
 # FORMWORK_VTK_MODULES: the VTK modules above, for vtk_module_autoinit on targets elsewhere
 # (tests/gui) that link this library.
 set_target_properties(formwork_gui_core PROPERTIES

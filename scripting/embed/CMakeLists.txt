@@ -2,7 +2,7 @@
 # formwork_python_embed: the embedded CPython that runs scripts (`formwork run`, the GUI's
 # console). Static, linked into the host program; the `formwork` package it imports brings the
 # extension module, which shares the host's engine library.
-add_library(formwork_python_embed STATIC src/python_embed.cc)
+add_library(formwork_python_embed STATIC src/python_embed.cc src/python_console.cc)
 target_include_directories(formwork_python_embed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(formwork_python_embed PUBLIC formwork_engine PRIVATE pybind11::embed ${CMAKE_DL_LIBS})
 # Where the package is found relative to the engine library once installed: the parent folder of

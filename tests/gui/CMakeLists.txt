@@ -69,6 +69,65 @@ set_tests_properties(gui.widgets PROPERTIES
   RESOURCE_LOCK xvfb
   ENVIRONMENT "QT_QPA_PLATFORM=xcb")
 
+# Generated parameter controls on every registered energy block and panel type, and on the
+# out-of-tree examples, built here from their sources as modules of a folder of their own (not
+# the build tree's plugin folder, which other tests list).
+set(_example_plugins ${CMAKE_CURRENT_BINARY_DIR}/example_plugins)
+set(_example_plugin_targets)
+foreach(_example panel_cone energy_bending)
+  add_library(gui_example_${_example} MODULE
+              ${PROJECT_SOURCE_DIR}/resources/plugin_examples/${_example}/${_example}.cc)
+  target_link_libraries(gui_example_${_example} PRIVATE formwork_engine)
+  set_target_properties(gui_example_${_example} PROPERTIES
+    PREFIX "" OUTPUT_NAME ${_example}
+    LIBRARY_OUTPUT_DIRECTORY ${_example_plugins}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  list(APPEND _example_plugin_targets gui_example_${_example})
+endforeach()
+add_executable(gui_parameter_form_test parameter_form_test.cc)
+target_link_libraries(gui_parameter_form_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
+target_include_directories(gui_parameter_form_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(gui_parameter_form_test PRIVATE
+  FORMWORK_PLUGIN_BUILD_DIR="${FORMWORK_PLUGIN_BUILD_DIR}"
+  FORMWORK_GUI_EXAMPLE_PLUGIN_DIR="${_example_plugins}")
+add_dependencies(gui_parameter_form_test ${_example_plugin_targets})
+set_target_properties(gui_parameter_form_test PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+vtk_module_autoinit(TARGETS gui_parameter_form_test MODULES ${_vtk_modules})
+add_test(NAME gui.parameter_form
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 $<TARGET_FILE:gui_parameter_form_test> --gtest_color=no)
+set_tests_properties(gui.parameter_form PROPERTIES
+  TIMEOUT 120 RESOURCE_LOCK xvfb
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb;FORMWORK_PLUGIN_PATH=")
+
+# The Python console dock, when the GUI has the embedded interpreter; the screenshot it saves
+# is checked by the stdlib checker as the application's are.
+if(TARGET formwork_python_embed)
+  set(_console_png ${CMAKE_CURRENT_BINARY_DIR}/python_console.png)
+  add_executable(gui_python_console_test python_console_test.cc)
+  target_link_libraries(gui_python_console_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
+  target_compile_definitions(gui_python_console_test PRIVATE FORMWORK_GUI_CONSOLE_PNG="${_console_png}")
+  set_target_properties(gui_python_console_test PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  vtk_module_autoinit(TARGETS gui_python_console_test MODULES ${_vtk_modules})
+  add_test(NAME gui.python_console.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_console_png})
+  add_test(NAME gui.python_console
+           COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                   $<TARGET_FILE:gui_python_console_test> --gtest_color=no)
+  add_test(NAME gui.python_console.screenshot_check
+           COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_console_png}
+                   --min-colours 20 --min-mesh-fraction 0.01)
+  set_tests_properties(gui.python_console.clean PROPERTIES FIXTURES_SETUP gui_console_clean)
+  set_tests_properties(gui.python_console PROPERTIES
+    FIXTURES_REQUIRED gui_console_clean FIXTURES_SETUP gui_console_png
+    TIMEOUT 120 RESOURCE_LOCK xvfb
+    # The plugins of this build only, and no user start-up file run into the console.
+    ENVIRONMENT "QT_QPA_PLATFORM=xcb;FORMWORK_PLUGIN_PATH=;PYTHONSTARTUP=")
+  set_tests_properties(gui.python_console.screenshot_check PROPERTIES
+    FIXTURES_REQUIRED gui_console_png TIMEOUT 60)
+endif()
+
 if(NOT FORMWORK_HAVE_MESHES)
   return()
 endif()

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// The GUI's embedded interpreter and what `formwork.gui` reaches in it: the built-in module
+// `_formwork_gui`, registered before CPython starts (so plain `python -c "import formwork"`
+// never sees it), forwards to the ScriptHost the main window installs. Only built with
+// FORMWORK_BUILD_PYTHON (FORMWORK_GUI_HAVE_PYTHON defined).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <QString>
+
+#include "formwork/mesh.h"
+#include "formwork/python_embed.h"
+
+namespace formwork_gui {
+
+/// What scripts may do with the application. Every call comes from the console, on the GUI
+/// thread, while Python code runs. Failures throw formwork::Error with a one-line message; the
+/// script sees it as a Python exception.
+class ScriptHost {
+ public:
+  virtual ~ScriptHost() = default;
+  /// The mesh on screen; nullptr when nothing is open.
+  virtual const formwork::Mesh* CurrentMesh() const = 0;
+  /// Shows `mesh` in place of the current one (as an edit of the open document).
+  virtual void ReplaceMesh(formwork::Mesh mesh) = 0;
+  /// Redraws the view (after changes a script made through other means).
+  virtual void RefreshView() = 0;
+  /// Writes what the view shows as a PNG (atomically) to `path`.
+  virtual void SaveViewScreenshot(const QString& path) = 0;
+  /// Writes the open document's session as it is now (unsaved edits included) with
+  /// formwork::WriteSession to `path`, for formwork.gui.session().
+  virtual void WriteSessionSnapshot(const std::string& path) const = 0;
+  /// The session file of the open document, if it was opened from or saved to one.
+  virtual std::optional<std::string> SessionFile() const = 0;
+  /// The input file of the open document (the mesh, photo or design); nullopt if none.
+  virtual std::optional<std::string> SourceFile() const = 0;
+};
+
+/// Makes `host` what formwork.gui talks to (nullptr: nothing, and formwork.gui's calls raise
+/// "no document is open"). The host must stay alive until replaced. Returns the previous one.
+ScriptHost* SetScriptHost(ScriptHost* host);
+ScriptHost* CurrentScriptHost();
+
+/// The process's one embedded interpreter, started on first use with `_formwork_gui` built in
+/// and without Python's signal handlers (Qt owns SIGINT); finalized at exit. Throws
+/// formwork::Error if CPython cannot start.
+formwork::python::Interpreter& ScriptingInterpreter();
+
+}  // namespace formwork_gui

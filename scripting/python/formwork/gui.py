@@ -1,0 +1,77 @@
+# SPDX-License-Identifier: MIT
+"""The open document and view of formwork-gui, for scripts in its Python console.
+
+Only importable inside formwork-gui (its console imports it already)::
+
+    m = formwork.gui.mesh()                 # a copy of the mesh on screen (formwork.Mesh)
+    m.vertices[:, 2] *= 0.5                  # ... change it ...
+    formwork.gui.set_mesh(m)                 # show it in place of the current one
+    formwork.gui.screenshot("view.png")      # what the view shows, as a PNG
+    s = formwork.gui.session()               # a copy of the open document (formwork.Session)
+
+Everywhere else ``import formwork.gui`` raises ImportError; ``import formwork`` itself never
+needs the GUI.
+"""
+import os
+import tempfile
+
+try:
+    import _formwork_gui as _host
+except ImportError:
+    raise ImportError(
+        "formwork.gui is only available inside formwork-gui's Python console "
+        "(plain Python has no open document or view)") from None
+
+import formwork as _formwork
+
+__all__ = ["has_mesh", "mesh", "set_mesh", "refresh", "screenshot", "session", "session_file",
+           "source_file"]
+
+
+def has_mesh():
+    """True if the window shows a mesh."""
+    return _host.has_mesh()
+
+
+def mesh():
+    """A copy of the mesh on screen (formwork.Mesh); raises formwork.Error if none is open.
+    Changing the copy changes nothing on screen until set_mesh()."""
+    return _host.mesh()
+
+
+def set_mesh(mesh):
+    """Shows ``mesh`` (a formwork.Mesh) in place of the current one, as an edit of the open
+    document; the view keeps its camera."""
+    _host.set_mesh(mesh)
+
+
+def refresh():
+    """Redraws the view."""
+    _host.refresh()
+
+
+def screenshot(path):
+    """Writes what the view shows as a PNG to ``path`` (str or os.PathLike; written to a
+    temporary file and renamed). Raises formwork.Error if it cannot be written."""
+    _host.screenshot(os.fspath(path))
+
+
+def session_file():
+    """The session file of the open document (str), or None if it has none yet."""
+    return _host.session_file()
+
+
+def source_file():
+    """The input file of the open document (the mesh, photo or design), or None."""
+    return _host.source_file()
+
+
+def session():
+    """A copy of the open document as a formwork.Session, as it is now: kind, source, setup,
+    painted fields and result, unsaved edits included. Changing the copy does not change the
+    document; ``s.save(path)`` writes it (give the path: the copy was read from a temporary
+    file). Raises formwork.Error if nothing is open."""
+    with tempfile.TemporaryDirectory(prefix="formwork-gui-") as folder:
+        path = os.path.join(folder, "document.session.json")
+        _host.write_session_snapshot(path)
+        return _formwork.Session.load(path)
