@@ -400,7 +400,7 @@ def quad_areas(points, faces):
 
 SUBD_ROOF_SIZE = (60.0, 40.0)          # footprint, metres, centred at the origin
 SUBD_ROOF_COURTYARD = (-20.0, -10.0, -5.0, 5.0)  # x0, x1, y0, y1 of the hole, metres
-SUBD_ROOF_REFERENCE_LEVEL = 4          # limit-surface tessellation of the engine's AABB tree
+SUBD_ROOF_REFERENCE_LEVEL = 4          # limit-surface tessellation of the AABB tree (1..6 in a design)
 
 
 def subd_roof_height(x, y):
@@ -464,7 +464,7 @@ def make_subd_roof(out, panel_size=2.0, level=2, force=False):
     design = {
         "description": f"{description}. {answer}.",
         "reference": {"cage": paths["cage"].name, "scheme": "catmull-clark",
-                      "level": max(SUBD_ROOF_REFERENCE_LEVEL, level + 1)},
+                      "level": min(6, max(SUBD_ROOF_REFERENCE_LEVEL, level + 1))},
         "layout": {"subdivision_level": level},
         "units": "m",
         "thresholds": {"divergence_mm": 6, "kink_deg": 3},
