@@ -63,6 +63,14 @@ std::string Summary(const nlohmann::json& report, const std::string& mode) {
                       number(report["max_divergence_mm"], "{:.3f}"), number(report["max_kink_deg"], "{:.3f}"),
                       number(report["thresholds"]["divergence_mm"], "{:g}"),
                       number(report["thresholds"]["kink_deg"], "{:g}"));
+  if (report.contains("sample_thresholds")) {
+    const nlohmann::json& t = report["sample_thresholds"];
+    text += fmt::format("per-sample thresholds: kink {} to {} deg ({}), divergence {} to {} mm ({}); {} of {} samples meet them\n",
+                        number(t["kink_deg"]["min"], "{:.3g}"), number(t["kink_deg"]["max"], "{:.3g}"),
+                        t["kink_deg"]["source"].get<std::string>(), number(t["divergence_mm"]["min"], "{:.3g}"),
+                        number(t["divergence_mm"]["max"], "{:.3g}"), t["divergence_mm"]["source"].get<std::string>(),
+                        t["samples_met"].get<int>(), t["samples"].get<int>());
+  }
   text += fmt::format("within thresholds {}% of panels; {} s\n", number(report["within_thresholds_pct"], "{:.1f}"),
                       number(report["seconds"], "{:.2f}"));
   text += fmt::format("deviation from the reference surface: max {} mm, mean {} mm\n",
@@ -142,7 +150,7 @@ Runner AddPanelCommand(CLI::App& app) {
     } else {
       std::cout << Summary(report, options->mode);
       std::cout << "wrote " << files.report << ", " << files.panels_obj << " (+ "
-                << std::filesystem::path(files.panels_mtl).filename().string() << ")";
+                << std::filesystem::path(files.panels_mtl).filename().string() << "), " << files.samples_csv;
       if (render) std::cout << ", " << files.panels_png << ", " << files.mold_reuse_png;
       std::cout << "\n";
     }

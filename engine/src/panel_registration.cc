@@ -46,6 +46,7 @@ bool Residuals(const PanelType& type, const PanelPlacement& placement, const Seg
   const Eigen::Isometry3d to_canonical = placement.frame.inverse();
   const Eigen::Matrix3d& rotation = placement.frame.linear();
   double max_divergence = 0, max_cos_angle = 1;
+  std::vector<double> divergences(static_cast<size_t>(n)), cos_angles(static_cast<size_t>(n));
   try {
     for (Eigen::Index l = 0; l < n; ++l) {
       const Eigen::Vector3d c = segment.points.row(l).transpose();
@@ -56,8 +57,10 @@ bool Residuals(const PanelType& type, const PanelPlacement& placement, const Seg
       if (normal.dot(target) < 0) normal = -normal;
       r->segment<3>(6 * l) = s_div * (c - x);
       r->segment<3>(6 * l + 3) = s_kink * (target - normal);
-      max_divergence = std::max(max_divergence, (c - x).norm());
-      max_cos_angle = std::min(max_cos_angle, std::clamp(normal.dot(target), -1.0, 1.0));
+      divergences[l] = (c - x).norm();
+      cos_angles[l] = std::clamp(normal.dot(target), -1.0, 1.0);
+      max_divergence = std::max(max_divergence, divergences[l]);
+      max_cos_angle = std::min(max_cos_angle, cos_angles[l]);
     }
   } catch (const Error&) {
     return false;
@@ -73,6 +76,9 @@ bool Residuals(const PanelType& type, const PanelPlacement& placement, const Seg
     measure->max_divergence = max_divergence;
     measure->max_angle = std::acos(max_cos_angle);
     measure->energy = r->squaredNorm();
+    measure->divergences = std::move(divergences);
+    measure->angles.resize(cos_angles.size());
+    for (size_t l = 0; l < cos_angles.size(); ++l) measure->angles[l] = std::acos(cos_angles[l]);
   }
   return true;
 }

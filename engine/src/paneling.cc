@@ -15,6 +15,7 @@
 
 #include "formwork/error.h"
 #include "paneling_state.h"
+#include "paneling_thresholds.h"
 
 namespace formwork {
 namespace paneling {
@@ -132,7 +133,9 @@ void RefitCheapest(State& state, int segment, const PanelingThresholds& threshol
   for (int type : TypesByCost(state, segment)) {
     PanelPlacement placement;
     PlacementMeasure measure;
-    if (!FitNewMold(state, type, segment, &placement, &measure) || !MeetsThresholds(measure, thresholds)) continue;
+    if (!FitNewMold(state, type, segment, &placement, &measure) || !MeetsThresholds(state, segment, measure, thresholds)) {
+      continue;
+    }
     (*new_panels)[segment].placement = placement;
     (*new_molds)[segment] = {type, placement.shape, false};
     return;
@@ -160,13 +163,14 @@ int AdoptMold(State& state, const Mold& mold, int segment) {
 
 // The initialization of 4.3.3: panels failing the target thresholds get a separate mold of the
 // cheapest type meeting the current ones. Returns how many were replaced.
-int Reinitialize(State& state, const PanelingThresholds& target, const PanelingThresholds& current) {
+int Reinitialize(State& state, const PanelingThresholds& /*target: per sample, State::targets*/,
+                const PanelingThresholds& current) {
   const SolutionMeasure measure = MeasureSolution(state);
   state.sample_normals = measure.panel_normals_mean;
   const int n = state.num_segments();
   std::vector<int> failing;
   for (int i = 0; i < n; ++i) {
-    if (measure.max_divergence[i] > target.divergence || measure.max_kink[i] > target.kink) failing.push_back(i);
+    if (!PanelWithinTargets(state, measure, i)) failing.push_back(i);
   }
   {
     // The failing panels' samples go back to F with F's normals before the refit: their
@@ -229,7 +233,7 @@ PanelingResult MakeResult(const State& state, const PanelingDesign& design) {
     panel.max_divergence = measure.max_divergence[i];
     panel.max_kink = measure.max_kink[i];
     panel.max_gap = measure.max_gap[i];
-    panel.within_thresholds = panel.max_divergence <= design.thresholds.divergence && panel.max_kink <= design.thresholds.kink;
+    panel.within_thresholds = PanelWithinTargets(state, measure, i);
     within += panel.within_thresholds ? 1 : 0;
     for (int l : network.segment_loops[i]) {
       panel.boundary.push_back(network.rest.row(l).transpose() + state.d[l] * network.normals.row(l).transpose());
@@ -252,6 +256,7 @@ PanelingResult MakeResult(const State& state, const PanelingDesign& design) {
     sum += distance;
   }
   result.mean_deviation = network.num_samples() > 0 ? sum / network.num_samples() : 0.0;
+  result.sample_thresholds = MakeSampleThresholdReport(state, measure);
   result.crease_edges = state.creases.edges();
   result.crease_kink = MakeKinkStatistics(measure.crease_kinks);
   result.smooth_kink = MakeKinkStatistics(measure.smooth_kinks);
@@ -281,6 +286,7 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
   state.reference = &reference;
   state.network = BuildCurveNetwork(reference, design.layout, design.samples_per_edge);
   const int num_samples = state.network.num_samples();
+  state.targets = ResolveSampleThresholds(design, reference, state.network, options.num_threads);
   state.creases = CreaseSides(design.reference, reference, design.layout, state.network,
                               DesignCreaseEdges(design, reference, state.network));
   state.creases.SharpenNormals(design.reference, reference, &state.network);

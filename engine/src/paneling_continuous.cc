@@ -16,6 +16,7 @@
 #include "formwork/error.h"
 #include "formwork/solver.h"
 #include "paneling_state.h"
+#include "paneling_thresholds.h"
 
 namespace formwork::paneling {
 namespace {
@@ -273,6 +274,8 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
       groups[4].residual_blocks.push_back(problem.AddResidualBlock(NumericCost(functor, blocks, 3), nullptr, blocks.blocks()));
     }
   }
+
+  BoundDeviations(state, &problem);  // per-sample deviation thresholds, if any
 
   SolverOptions options;
   options.max_iterations = max_iterations;

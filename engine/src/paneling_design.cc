@@ -16,6 +16,7 @@
 
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
+#include "adaptive_thresholds_json.h"
 #include "json_entry.h"
 #include "paneling_design_subdivision.h"
 #include "paneling_features_design.h"
@@ -152,7 +153,7 @@ PanelingDesign DesignFromJson(const Json& json, const std::string& path) {
   const Entry root(json, path, "");
   root.RequireObject({"description", "reference", "layout", "units", "thresholds", "panel_types",
                       "costs", "weights", "samples_per_edge", "iterations", "schedule",
-                      "continuous_iterations", "creases", "mold_reuse"});
+                      "continuous_iterations", "adaptive_thresholds", "creases", "mold_reuse"});
   PanelingDesign design;
   design.path = path;
   if (root.Has("description")) root.Child("description").String();
@@ -270,6 +271,10 @@ PanelingDesign DesignFromJson(const Json& json, const std::string& path) {
     const std::string layout_path = ResolvePath(layout, base);
     design.reference = reference.Select([&] { return ReadMesh(reference_path); });
     design.layout = layout.Select([&] { return ReadPolygonLayout(layout_path); });
+  if (root.Has("adaptive_thresholds")) {
+    design.adaptive = ParseAdaptiveThresholds(root.Child("adaptive_thresholds"), path, base, scale,
+                                              design.reference.num_vertices());
+  }
   }
   if (scale != 1.0 && !subdivision) {
     design.reference.SetPositions(design.reference.positions() * scale);

@@ -13,6 +13,7 @@
 #include "formwork/panel_metric.h"
 #include "formwork/set_cover.h"
 #include "paneling_state.h"
+#include "paneling_thresholds.h"
 
 namespace formwork::paneling {
 namespace {
@@ -93,7 +94,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
       if (!FitNewMold(state, static_cast<int>(t), i, &fit.placement, &measure)) continue;
       fit.max_divergence = measure.max_divergence;
       // Kept as a candidate even when it misses the thresholds here: it may suit others.
-      new_fits[i].push_back({static_cast<int>(t), fit, MeetsThresholds(measure, thresholds)});
+      new_fits[i].push_back({static_cast<int>(t), fit, MeetsThresholds(state, i, measure, thresholds)});
     }
   });
   for (int i = 0; i < num_segments; ++i) {
@@ -153,7 +154,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
     if (!has_representative[i]) continue;
     size_classes[static_cast<int>(std::lround(std::log(half_sides[i]) / std::log(1.25)))].push_back(i);
   }
-  const double radius = PanelPruningRadius(thresholds.divergence);
+  const double radius = PanelPruningRadius(LoosestDivergence(state, thresholds));
   std::vector<std::vector<PanelMoldMatch>> matches(num_segments);
   std::vector<std::vector<Eigen::VectorXd>> match_shapes(num_segments);  // the entry's shape per match
   for (const auto& [size_class, segments] : size_classes) {
@@ -183,6 +184,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   std::vector<long long> pruned_pairs(num_segments, 0), registrations(num_segments, 0);
   ParallelFor(state.num_threads, num_segments, [&](int i) {
     const SegmentGeometry geometry = state.Geometry(i);
+    const PanelingThresholds reach = LoosestThresholds(state, i, thresholds);
     for (size_t m = 0; m < matches[i].size(); ++m) {
       const PanelMoldMatch& match = matches[i][m];
       const bool known = std::any_of(fits[i].begin(), fits[i].end(), [&](const Fit& f) { return f.mold == match.mold; });
@@ -195,15 +197,15 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
       fit.placement.shape = match_shapes[i][m];
       fit.placement.frame = VariantFrame(representatives[i].frame, match.variant);
       PlacementMeasure measure = MeasurePlacement(type, fit.placement, geometry, state.weights);
-      if (!MeetsThresholds(measure, thresholds)) {
-        if (!measure.valid || measure.max_divergence > kRegistrationReach * thresholds.divergence ||
-            measure.max_angle > kRegistrationReach * 0.5 * thresholds.kink) {
+      if (!MeetsThresholds(state, i, measure, thresholds)) {
+        if (!measure.valid || measure.max_divergence > kRegistrationReach * reach.divergence ||
+            measure.max_angle > kRegistrationReach * 0.5 * reach.kink) {
           continue;
         }
         ++registrations[i];
         measure = RegisterPanel(type, geometry, state.weights, ShapeFreedom::kPlacementOnly,
                                 kPairRegistrationIterations, &fit.placement);
-        if (!MeetsThresholds(measure, thresholds)) continue;
+        if (!MeetsThresholds(state, i, measure, thresholds)) continue;
       }
       fit.max_divergence = measure.max_divergence;
       fits[i].push_back(std::move(fit));

@@ -24,6 +24,7 @@
 
 #include "formwork/atomic_file.h"
 #include "formwork/error.h"
+#include "formwork/paneling_samples.h"
 
 namespace formwork {
 
@@ -264,6 +265,7 @@ nlohmann::json PanelingReportJson(const PanelingResult& result, const PanelingDe
                              {"within_thresholds_pct", Number(result.interleaved_within_pct)}};
   }
   report["seconds"] = Number(result.seconds);
+  report["sample_thresholds"] = SampleThresholdsJson(result.sample_thresholds);
 
   nlohmann::json panels = nlohmann::json::array();
   for (size_t i = 0; i < result.panels.size(); ++i) {

@@ -8,6 +8,7 @@
 #include "formwork/atomic_file.h"
 #include "formwork/error.h"
 #include "formwork/paneling_output.h"
+#include "formwork/paneling_samples.h"
 
 namespace formwork {
 
@@ -21,6 +22,7 @@ PanelingOutputFiles PanelingOutputFilesIn(const std::string& folder, bool render
   files.panels_obj = (out / "panels.obj").string();
   // WritePanelsObj names the material library after the OBJ's stem.
   files.panels_mtl = (out / "panels.mtl").string();
+  files.samples_csv = (out / "samples.csv").string();
   if (render) {
     files.panels_png = (out / "panels.png").string();
     files.mold_reuse_png = (out / "mold_reuse.png").string();
@@ -36,7 +38,8 @@ void PreparePanelingOutputFolder(const PanelingOutputFiles& files, const std::st
     throw Error(option + " " + files.folder, "is a file, not a folder");
   }
   for (const std::string* path :
-       {&files.report, &files.panels_obj, &files.panels_mtl, &files.panels_png, &files.mold_reuse_png}) {
+       {&files.report, &files.panels_obj, &files.panels_mtl, &files.samples_csv, &files.panels_png,
+        &files.mold_reuse_png}) {
     if (path->empty() || !fs::exists(*path, error)) continue;
     if (fs::equivalent(*path, design_path, error)) {
       throw Error(option + " " + *path, "is the input design file; refusing to overwrite the input");
@@ -62,6 +65,7 @@ nlohmann::json WritePanelingOutputFiles(const PanelingOutputFiles& files, const 
     if (!stream) throw Error(files.report, "writing the report failed");
   });
   WritePanelsObj(result, registry, files.panels_obj);
+  WritePanelingSamplesCsv(result.sample_thresholds, files.samples_csv);
   return report;
 }
 

@@ -87,11 +87,6 @@ void State::CompactMolds() {
   molds = std::move(kept);
 }
 
-bool MeetsThresholds(const PlacementMeasure& measure, const PanelingThresholds& thresholds) {
-  return measure.valid && measure.max_divergence <= thresholds.divergence &&
-         measure.max_angle <= 0.5 * thresholds.kink;
-}
-
 bool FitNewMold(const State& state, int type, int segment, PanelPlacement* placement, PlacementMeasure* measure) {
   const PanelType& panel_type = *state.types[type].type;
   Eigen::MatrixX3d points, normals;
@@ -137,6 +132,8 @@ SolutionMeasure MeasureSolution(const State& state) {
     Eigen::Vector3d point, normal;
   };
   std::vector<std::vector<Foot>> feet(num_samples);
+  measure.sample_divergence.resize(num_samples);
+  measure.sample_kink.resize(num_samples);
   ParallelFor(state.num_threads, num_samples, [&](int l) {
     const Eigen::Vector3d c = network.rest.row(l).transpose() + state.d[l] * network.normals.row(l).transpose();
     const Eigen::Vector3d side = network.normals.row(l).transpose();
@@ -159,9 +156,12 @@ SolutionMeasure MeasureSolution(const State& state) {
   for (int l = 0; l < num_samples; ++l) {
     const Eigen::Vector3d c = network.rest.row(l).transpose() + state.d[l] * network.normals.row(l).transpose();
     const std::vector<Foot>& f = feet[l];
+    measure.sample_divergence[l].assign(f.size(), 0.0);
+    measure.sample_kink[l].assign(f.size(), 0.0);
     for (size_t a = 0; a < f.size(); ++a) {
       double& divergence = measure.max_divergence[f[a].panel];
       divergence = std::max(divergence, (c - f[a].point).norm());
+      measure.sample_divergence[l][a] = (c - f[a].point).norm();
       for (size_t b = a + 1; b < f.size(); ++b) {
         const double kink = std::acos(std::clamp(f[a].normal.dot(f[b].normal), -1.0, 1.0));
         const double gap = (f[a].point - f[b].point).norm();
@@ -175,6 +175,8 @@ SolutionMeasure MeasureSolution(const State& state) {
           measure.max_kink[panel] = std::max(measure.max_kink[panel], kink);
           measure.max_gap[panel] = std::max(measure.max_gap[panel], gap);
         }
+        measure.sample_kink[l][a] = std::max(measure.sample_kink[l][a], kink);
+        measure.sample_kink[l][b] = std::max(measure.sample_kink[l][b], kink);
       }
     }
   }

@@ -56,6 +56,9 @@ struct State {
   std::vector<Panel> panels;          ///< one per segment
   RegistrationWeights weights;
   PanelingWeights global_weights;
+  /// Every sample's target thresholds (paneling_thresholds.h; the global ones when the design
+  /// has no adaptive_thresholds).
+  SampleThresholds targets;
   int num_threads = 2;
   CreaseSides creases;                ///< sharp features: no kink threshold or energy across them
   SegmentRestrictions restrictions;   ///< mold-reuse restrictions the discrete step keeps
@@ -74,10 +77,13 @@ struct State {
   void CompactMolds();
 };
 
-/// Whether a local measure meets the thresholds: divergence <= epsilon and the angle to the
-/// sample normals <= delta / 2 (two panels each within delta / 2 of the common normal kink by
-/// at most delta).
-bool MeetsThresholds(const PlacementMeasure& measure, const PanelingThresholds& thresholds);
+/// Whether a local measure of `segment` meets the current thresholds at each of its samples:
+/// divergence <= epsilon_l and the angle to the sample normal <= delta_l / 2 (two panels each
+/// within delta_l / 2 of the common normal kink by at most delta_l), where (epsilon_l, delta_l)
+/// are the sample's targets moved by the schedule's offset `current` - the design's targets
+/// (paneling_thresholds.cc).
+bool MeetsThresholds(const State& state, int segment, const PlacementMeasure& measure,
+                     const PanelingThresholds& current);
 
 /// Fits a new mold of `type` to `segment` (PanelType::Fit, then local registration with all
 /// shape parameters free). False if the type cannot fit the points.
@@ -93,6 +99,9 @@ struct SolutionMeasure {
   std::vector<double> crease_kinks, smooth_kinks;
   std::vector<double> max_divergence, max_kink, max_gap;  ///< per panel
   Eigen::MatrixX3d panel_normals_mean;  ///< L x 3: mean of the adjacent panels' normals
+  /// Per sample l, per adjacent panel (network.sample_segments[l]'s order): the divergence
+  /// |c_l - x_i(l)| and the largest kink angle with another adjacent panel at l.
+  std::vector<std::vector<double>> sample_divergence, sample_kink;
 };
 SolutionMeasure MeasureSolution(const State& state);
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <limits>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -46,6 +47,9 @@ struct PlacementMeasure {
   /// taken on n_l's side, since mold normals point to their centre of curvature).
   double max_angle = std::numeric_limits<double>::infinity();
   double energy = std::numeric_limits<double>::infinity();  ///< the local energy above
+  /// Per sample of the segment (its order), for per-sample thresholds: |c_l - x_l| and the
+  /// angle to n_l of which max_divergence and max_angle are the largest. Empty when invalid.
+  std::vector<double> divergences, angles;
 };
 
 PlacementMeasure MeasurePlacement(const PanelType& type, const PanelPlacement& placement,

@@ -66,7 +66,9 @@ struct PanelResult {
   double max_kink = 0.0;
   /// Largest gap between this panel and a neighbour at a shared sample (metres).
   double max_gap = 0.0;
-  bool within_thresholds = false;   ///< max_divergence <= epsilon and max_kink <= delta
+  /// Divergence and kink within (epsilon_l, delta_l) at each of its samples l (the global
+  /// (epsilon, delta) without adaptive thresholds).
+  bool within_thresholds = false;
   /// The segment's boundary as curve-network samples (world, final positions), in loop order,
   /// corners included: the trim curve of the panel.
   std::vector<Eigen::Vector3d> boundary;
@@ -133,6 +135,9 @@ struct PanelingResult {
   std::string selected;
   double interleaved_cost = 0.0;
   double interleaved_within_pct = 0.0;
+  /// The per-sample thresholds the result was held to (min, max, mean, source), how many
+  /// samples meet them, and every sample's outcome (adaptive_thresholds.h).
+  SampleThresholdReport sample_thresholds;
 };
 
 /// Runs the paneling. Panel types come from `registry` by the design's ids. Throws

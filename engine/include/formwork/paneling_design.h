@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "formwork/adaptive_thresholds.h"
 #include "formwork/mesh.h"
 #include "formwork/paneling_features.h"
 
@@ -100,6 +101,9 @@ struct PanelingDesign {
   double kink_start_offset = 5.0 * M_PI / 180.0;
   /// Maximum Gauss-Newton iterations of one continuous step.
   int continuous_iterations = 15;
+  /// Per-sample thresholds (thesis 4.4, "adaptive_thresholds"): kink, divergence and
+  /// deviation each from the global value, a list, a field on F or visibility.
+  AdaptiveThresholdDesign adaptive;
   /// Sharp features and mold-reuse restrictions (thesis 4.4; paneling_features.h).
   CreaseSpec creases;
   MoldReuseSpec mold_reuse;

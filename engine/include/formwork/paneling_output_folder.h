@@ -22,6 +22,7 @@ struct PanelingOutputFiles {
   std::string report;          ///< <folder>/report.json
   std::string panels_obj;      ///< <folder>/panels.obj
   std::string panels_mtl;      ///< <folder>/panels.mtl, named by panels.obj's mtllib
+  std::string samples_csv;     ///< <folder>/samples.csv (WritePanelingSamplesCsv)
   std::string panels_png;      ///< <folder>/panels.png, or "" without renders
   std::string mold_reuse_png;  ///< <folder>/mold_reuse.png, or "" without renders
 };
@@ -41,7 +42,8 @@ void PreparePanelingOutputFolder(const PanelingOutputFiles& files, const std::st
                                  const std::string& overwrite_hint);
 
 /// After a run: writes report.json (PanelingReportJson with "mode": PanelingModeName(mode),
-/// indented by 2, newline-terminated) and panels.obj + panels.mtl (WritePanelsObj), each file
+/// indented by 2, newline-terminated), panels.obj + panels.mtl (WritePanelsObj) and samples.csv
+/// (WritePanelingSamplesCsv, every curve-network sample against its thresholds), each file
 /// atomically, replacing existing ones. Returns the report as written. The PNGs are not
 /// written here. Throws formwork::Error naming the file.
 nlohmann::json WritePanelingOutputFiles(const PanelingOutputFiles& files, const PanelingResult& result,
