@@ -37,7 +37,7 @@ MapRange SymmetricRange(MapRange range) {
 
 MapRange AutoMapRange(const Eigen::VectorXd& values, bool symmetric) {
   const std::vector<double> list(values.data(), values.data() + values.size());
-  MapRange range{formwork::Percentile(list, 1.0), formwork::Percentile(list, 99.0)};
+  MapRange range{formwork::Percentile(list, 5.0), formwork::Percentile(list, 95.0)};
   return symmetric ? SymmetricRange(range) : NonEmpty(range);
 }
 

@@ -23,7 +23,7 @@ struct MapRange {
   double max = 1.0;
 };
 
-/// The automatic range of `values`: the 1st to 99th percentile (formwork::Percentile), and
+/// The automatic range of `values`: the 5th to 95th percentile (formwork::Percentile), and
 /// for `symmetric` quantities [-m, m] with m the larger magnitude of the two, so that zero is
 /// the middle colour. Widened to a non-empty interval around the values when they are all
 /// equal (or there are none).

@@ -29,7 +29,7 @@ MapRangePanel::MapRangePanel(QWidget* parent) : QWidget(parent) {
   max_box_ = MakeBoundBox(this);
   min_box_->setObjectName(QStringLiteral("map_min"));
   max_box_->setObjectName(QStringLiteral("map_max"));
-  auto_box_ = new QCheckBox(tr("Auto (1st to 99th percentile)"), this);
+  auto_box_ = new QCheckBox(tr("Auto (5th to 95th percentile)"), this);
   auto_box_->setChecked(true);
   symmetric_box_ = new QCheckBox(tr("Symmetric about zero"), this);
 

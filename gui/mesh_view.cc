@@ -91,7 +91,7 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
 
   scalar_bar_->SetOrientationToVertical();
   scalar_bar_->SetNumberOfLabels(5);
-  scalar_bar_->SetLabelFormat("%-#9.3g");
+  scalar_bar_->SetLabelFormat("%.3g");
   scalar_bar_->SetPosition(0.88, 0.12);
   scalar_bar_->SetPosition2(0.10, 0.76);
   scalar_bar_->SetMaximumWidthInPixels(90);
@@ -115,6 +115,7 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
 
 void MeshView::SetMesh(const formwork::Mesh& mesh, bool reset_camera) {
   poly_data_ = MeshToPolyData(mesh);
+  vertex_normals_ = poly_data_->GetPointData()->GetNormals();
   mapper_->SetInputData(poly_data_);
   actor_->VisibilityOn();
   has_mesh_ = true;
@@ -134,7 +135,8 @@ void MeshView::UpdatePositions(const formwork::Mesh& mesh) {
   }
   const vtkSmartPointer<vtkPolyData> fresh = MeshToPolyData(mesh);
   poly_data_->SetPoints(fresh->GetPoints());
-  poly_data_->GetPointData()->SetNormals(fresh->GetPointData()->GetNormals());
+  vertex_normals_ = fresh->GetPointData()->GetNormals();
+  UpdateSurfaceLook();
   poly_data_->Modified();
   Redraw();
 }
@@ -233,6 +235,13 @@ void MeshView::UpdateSurfaceLook() {
     property->SetInterpolationToPhong();
   }
   actor_->GetBackfaceProperty()->SetInterpolation(property->GetInterpolation());
+  // VTK's OpenGL mapper shades with point normals whenever the data has them, whatever the
+  // interpolation; flat shading therefore takes them away (it then derives each fragment's
+  // normal from the triangle), and smooth shading puts them back.
+  if (poly_data_) {
+    poly_data_->GetPointData()->SetNormals(shading_ == Shading::kFlat ? nullptr
+                                                                      : vertex_normals_.Get());
+  }
   property->SetEdgeVisibility(wireframe_ ? 1 : 0);
   const bool map_visible = showing_scalars_ && !reflection_lines_;
   mapper_->SetScalarVisibility(map_visible ? 1 : 0);
@@ -268,7 +277,7 @@ void MeshView::UpdateReflectionCoordinates() {
   up = (up - up.dot(direction) * direction).normalized();
   const bool parallel = camera->GetParallelProjection() != 0;
 
-  vtkDataArray* normals = poly_data_->GetPointData()->GetNormals();
+  vtkDataArray* normals = vertex_normals_;
   const vtkIdType count = poly_data_->GetNumberOfPoints();
   vtkNew<vtkFloatArray> coordinates;
   coordinates->SetName("reflection_lines");

@@ -9,6 +9,7 @@
 #include <QString>
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
+#include <vtkDataArray.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -105,6 +106,9 @@ class MeshView : public QVTKOpenGLNativeWidget {
   vtkNew<vtkScalarBarActor> scalar_bar_;
   vtkNew<vtkTexture> stripe_texture_;
   vtkSmartPointer<vtkPolyData> poly_data_;
+  // The angle-weighted vertex normals: the point normals in smooth shading, and what the
+  // reflection lines reflect about in both modes.
+  vtkSmartPointer<vtkDataArray> vertex_normals_;
   vtkSmartPointer<vtkLookupTable> lookup_table_;
   ColorScale scale_ = ColorScale::kSequential;
   bool has_mesh_ = false;

@@ -208,8 +208,8 @@ TEST_F(BunnyWindowTest, Kappa1MapHasALegendWithItsRangeAndColoursAsTheMapSays) {
   const formwork::CurvatureField field =
       formwork::ComputeCurvatureField(formwork::ReadMesh(kBunny));
   const std::vector<double> kappa1(field.kappa1.data(), field.kappa1.data() + field.kappa1.size());
-  const double m = std::max(std::abs(formwork::Percentile(kappa1, 1.0)),
-                            std::abs(formwork::Percentile(kappa1, 99.0)));
+  const double m = std::max(std::abs(formwork::Percentile(kappa1, 5.0)),
+                            std::abs(formwork::Percentile(kappa1, 95.0)));
   vtkScalarBarActor* legend = window.view()->scalar_bar();
   ASSERT_TRUE(legend->GetVisibility());
   ASSERT_NE(legend->GetLookupTable(), nullptr);
@@ -319,11 +319,13 @@ TEST_F(BunnyWindowTest, ShadingModesSwitchTheActorsProperty) {
   ShowForShots(window);
   vtkProperty* property = window.view()->actor()->GetProperty();
   EXPECT_EQ(property->GetInterpolation(), VTK_PHONG);
+  ASSERT_NE(window.view()->poly_data()->GetPointData()->GetNormals(), nullptr);
   SaveShot(window, "workbench_smooth.png");
 
   window.flat_action()->trigger();
   EXPECT_EQ(window.view()->shading(), Shading::kFlat);
   EXPECT_EQ(property->GetInterpolation(), VTK_FLAT);
+  EXPECT_EQ(window.view()->poly_data()->GetPointData()->GetNormals(), nullptr);
   SaveShot(window, "workbench_flat.png");
 
   window.wireframe_action()->trigger();
@@ -335,6 +337,9 @@ TEST_F(BunnyWindowTest, ShadingModesSwitchTheActorsProperty) {
 
   window.smooth_action()->trigger();
   EXPECT_EQ(property->GetInterpolation(), VTK_PHONG);
+  vtkDataArray* normals = window.view()->poly_data()->GetPointData()->GetNormals();
+  ASSERT_NE(normals, nullptr);
+  EXPECT_EQ(normals->GetNumberOfTuples(), window.document()->mesh().num_vertices());
 }
 
 TEST_F(BunnyWindowTest, ReflectionLinesFollowTheCamera) {
