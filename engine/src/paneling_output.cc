@@ -24,6 +24,7 @@
 
 #include "formwork/atomic_file.h"
 #include "formwork/error.h"
+#include "formwork/subdivision_surface.h"
 #include "formwork/paneling_samples.h"
 
 namespace formwork {
@@ -326,9 +327,27 @@ nlohmann::json PanelingReportJson(const PanelingResult& result, const PanelingDe
   return report;
 }
 
+namespace {
+
+// The reference mesh's size; for a subdivision cage also the cage, its scheme and the
+// tessellation that stands for F in the counts (closest points are on the limit surface).
+nlohmann::json ReferenceSummaryJson(const PanelingDesign& design) {
+  nlohmann::json reference = {{"vertices", design.reference.num_vertices()}, {"faces", design.reference.num_faces()}};
+  if (const SubdivisionSurface* limit = design.limit_surface.get()) {
+    reference["subdivision"] = {{"cage", limit->cage().path},
+                                {"scheme", SubdivisionSchemeName(limit->scheme())},
+                                {"cage_faces", limit->cage().faces.size()},
+                                {"tessellation_level", limit->options().tessellation_level},
+                                {"tessellation_deviation_m", limit->tessellation().max_deviation}};
+  }
+  return reference;
+}
+
+}  // namespace
+
 nlohmann::json PanelingDesignSummaryJson(const PanelingDesign& design) {
   return {{"path", design.path},
-          {"reference", {{"vertices", design.reference.num_vertices()}, {"faces", design.reference.num_faces()}}},
+          {"reference", ReferenceSummaryJson(design)},
           {"layout",
            {{"path", design.layout.path},
             {"vertices", static_cast<int>(design.layout.positions.rows())},

@@ -16,6 +16,7 @@
 #include "formwork/paneling.h"
 #include "formwork/plugin_loader.h"
 #include "formwork/paneling_design.h"
+#include "formwork/paneling_output.h"
 #include "formwork/reference_surface.h"
 #include "formwork/subdivision_surface.h"
 
@@ -83,6 +84,13 @@ TEST(SubdivisionDesign, ReadsCageAndRefinedLayout) {
     worst = std::max(worst, reference.Closest(design.layout.positions.row(v).transpose()).distance);
   }
   EXPECT_LT(worst, 1e-12);
+  // The report's design summary names the cage and the tessellation standing for F.
+  const nlohmann::json summary = PanelingDesignSummaryJson(design)["reference"];
+  EXPECT_EQ(summary["faces"], design.reference.num_faces());
+  EXPECT_EQ(summary["subdivision"]["scheme"], "catmull-clark");
+  EXPECT_EQ(summary["subdivision"]["cage_faces"], 6);
+  EXPECT_EQ(summary["subdivision"]["tessellation_level"], 3);
+  EXPECT_EQ(summary["subdivision"]["cage"], (folder / "cage.obj").string());
 }
 
 TEST(SubdivisionDesign, ErrorsNameTheDesignFileAndTheEntry) {
