@@ -26,6 +26,21 @@ add_library(formwork_gui_core STATIC
   python_console_echo.cc
   screenshot.cc
   trackball_style.cc)
+# Constraint tools and weight painting (docs/gui.md, "Constraint tools and painting").
+target_sources(formwork_gui_core PRIVATE
+  constraint_dock.cc
+  constraint_overlay.cc
+  constraint_set.cc
+  constraint_solver.cc
+  paint_brush.cc
+  paint_dock.cc
+  paint_tool.cc
+  tools/curve_tool.cc
+  tools/handle_tool.cc
+  tools/selection_tool.cc
+  tools/tool_docks.cc
+  tools/view_picking.cc
+  tools/view_update.cc)
 # The workbench backbone: document and undo, settings, maps and their docks (docs/gui.md).
 target_sources(formwork_gui_core PRIVATE
   color_map.cc

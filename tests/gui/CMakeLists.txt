@@ -186,6 +186,36 @@ set_tests_properties(gui.screenshot.session PROPERTIES
 set_tests_properties(gui.bad_session.missing_design PROPERTIES
   TIMEOUT 60 ENVIRONMENT_MODIFICATION "DISPLAY=unset:;QT_QPA_PLATFORM=unset:")
 
+# The constraint tools and weight painting on bunny00 (gui_tools_test.cc): simulated clicks
+# and drags, a small solve, and a screenshot of each state, checked afterwards.
+set(_tools_shots ${CMAKE_CURRENT_BINARY_DIR}/tools_shots)
+file(MAKE_DIRECTORY ${_tools_shots})
+set(_tools_pngs tools_curve_drawn.png tools_curve_solved.png tools_painted.png)
+add_executable(gui_tools_test gui_tools_test.cc)
+target_link_libraries(gui_tools_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
+target_include_directories(gui_tools_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(gui_tools_test PRIVATE
+  FORMWORK_TEST_MESH_DIR="${FORMWORK_MESH_DIR}"
+  FORMWORK_PLUGIN_BUILD_DIR="${FORMWORK_PLUGIN_BUILD_DIR}"
+  FORMWORK_GUI_TOOLS_SHOT_DIR="${_tools_shots}")
+set_target_properties(gui_tools_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+vtk_module_autoinit(TARGETS gui_tools_test MODULES ${_vtk_modules})
+add_test(NAME gui.tools.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_tools_pngs} WORKING_DIRECTORY ${_tools_shots})
+add_test(NAME gui.tools
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 $<TARGET_FILE:gui_tools_test> --gtest_color=no)
+set_tests_properties(gui.tools.clean PROPERTIES FIXTURES_SETUP gui_tools_clean)
+set_tests_properties(gui.tools PROPERTIES
+  FIXTURES_REQUIRED gui_tools_clean FIXTURES_SETUP gui_tools_png
+  TIMEOUT 600 RESOURCE_LOCK xvfb
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb;FORMWORK_PLUGIN_PATH=")
+foreach(_png IN LISTS _tools_pngs)
+  add_test(NAME gui.tools.check.${_png}
+           COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_tools_shots}/${_png}
+                   --size 640x480 --min-colours 100 --min-mesh-fraction 0.05)
+  set_tests_properties(gui.tools.check.${_png} PROPERTIES FIXTURES_REQUIRED gui_tools_png TIMEOUT 60)
+endforeach()
+
 # The workbench backbone on bunny00 (gui_workbench_test.cc): document and undo, sessions,
 # recent files and settings, shading and reflection lines, curvature maps with legend, range
 # and histogram; a screenshot of each state, checked afterwards. Settings go to a temporary

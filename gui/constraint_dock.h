@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+// The constraint list dock: the constraints the tools made (type, target as a factor or an
+// absolute value, weight, and the achieved value after each solve), the tools that make them
+// (curves, brush and lasso selection, handles), Solve and Cancel with progress, and a factor
+// slider that re-solves live while it moves. Solves run formwork::Deform on the input mesh in
+// a SolveRunner thread; the view shows the last completed result.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <QDockWidget>
+#include <QString>
+
+#include "constraint_set.h"
+#include "formwork/deformation.h"
+#include "formwork/mesh.h"
+#include "formwork/plugin_registry.h"
+#include "formwork/session.h"
+
+class QAction;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QSlider;
+class QSpinBox;
+class QTableWidget;
+class QTimer;
+class QToolButton;
+
+namespace formwork_gui {
+
+class CurveOverlay;
+class CurveTool;
+class HandleTool;
+class MeshView;
+class SelectionTool;
+class SolveRunner;
+
+class ConstraintDock : public QDockWidget {
+  Q_OBJECT
+
+ public:
+  /// Table columns.
+  enum Column { kType, kMode, kValue, kWeight, kTarget, kAchieved, kColumns };
+
+  /// Works on what `view` shows; solves with the energy blocks of `registry` (both must
+  /// outlive the dock).
+  ConstraintDock(MeshView& view, const formwork::PluginRegistry& registry, QWidget* parent = nullptr);
+  ~ConstraintDock() override;
+
+  /// The input of the deformations (what the view shows now). Drops constraints and result.
+  void SetInput(const formwork::Mesh& mesh);
+  const formwork::Mesh& input() const { return input_; }
+  /// Per-vertex adaptive weights for each solve (the painted field), or nothing for none.
+  void SetWeightsProvider(std::function<std::optional<Eigen::VectorXd>()> provider) {
+    weights_provider_ = std::move(provider);
+  }
+
+  ConstraintSet& constraints() { return *set_; }
+  CurveTool& curve_tool() { return *curve_tool_; }
+  SelectionTool& selection_tool() { return *selection_tool_; }
+  HandleTool& handle_tool() { return *handle_tool_; }
+  SolveRunner& runner() { return *runner_; }
+  QTableWidget& table() { return *table_; }
+  QSlider& factor_slider() { return *factor_slider_; }
+  QSpinBox& max_iterations() { return *max_iterations_; }
+  QLabel& status() { return *status_; }
+  /// The tool actions (exclusive among themselves), for the main window's toolbar.
+  QAction* camera_action() const { return camera_action_; }
+  QAction* curve_action() const { return curve_action_; }
+  QAction* brush_select_action() const { return brush_select_action_; }
+  QAction* lasso_select_action() const { return lasso_select_action_; }
+  QAction* handle_action() const { return handle_action_; }
+  /// Turns every tool of this dock off (another dock's tool took the mouse).
+  void DeactivateTools();
+
+  /// The last completed result (nullptr before the first, and after SetInput).
+  std::shared_ptr<const formwork::DeformationResult> result() const { return result_; }
+  /// The mesh as shown: the input with the last result's positions.
+  formwork::Mesh ShownMesh() const;
+  int selected_row() const;
+  void SelectRow(int row);
+
+  /// Writes the setup (docs/constraints.md) and the result into a mesh session.
+  void StoreIn(formwork::Session& session) const;
+
+ public Q_SLOTS:
+  /// Deforms the input with the current constraints (a running solve is superseded).
+  void Solve();
+  /// Cancels the running solve; the view keeps (or returns to) the previous result, and a
+  /// slider or handle change that was not solved yet is taken back.
+  void Cancel();
+  void DeleteSelected();
+  /// New constraints from the current selection: an area constraint on its faces, the fixed
+  /// set, or a handle (a position constraint with a zero translation to drag).
+  void AreaFromSelection();
+  void FixSelection();
+  void HandleFromSelection();
+
+ Q_SIGNALS:
+  /// After a completed solve was shown (positions `#V x 3`).
+  void ResultShown(const formwork::Positions& positions);
+  void ToolActivated();
+
+ private:
+  void BuildUi();
+  void RebuildTable();
+  void UpdateOverlay();
+  void ShowShownMesh();
+  void OnCurveFinished(const std::vector<int>& controls, bool closed, int edited_index);
+  void OnSelectionChanged(int row);
+  void OnCellChanged(int row, int column);
+  void OnSliderMoved(int value);
+  void OnHandleDragged(const Eigen::Vector3d& translation, bool final);
+  void OnFinished(std::shared_ptr<const formwork::DeformationResult> result);
+  void OnCancelled(bool superseded);
+  void ActivateTool(QAction* action);
+
+  MeshView& view_;
+  const formwork::PluginRegistry& registry_;
+  formwork::Mesh input_;
+  std::shared_ptr<const formwork::DeformationResult> result_;
+  std::vector<ToolConstraint> solved_items_;  // the items of the last completed solve
+  std::function<std::optional<Eigen::VectorXd>()> weights_provider_;
+
+  ConstraintSet* set_ = nullptr;
+  SolveRunner* runner_ = nullptr;
+  CurveTool* curve_tool_ = nullptr;
+  SelectionTool* selection_tool_ = nullptr;
+  HandleTool* handle_tool_ = nullptr;
+  std::unique_ptr<CurveOverlay> overlay_;
+
+  QTableWidget* table_ = nullptr;
+  QSlider* factor_slider_ = nullptr;
+  QLabel* slider_label_ = nullptr;
+  QSpinBox* max_iterations_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QLabel* status_ = nullptr;
+  QPushButton* solve_button_ = nullptr;
+  QPushButton* cancel_button_ = nullptr;
+  QTimer* live_timer_ = nullptr;
+  QAction* camera_action_ = nullptr;
+  QAction* curve_action_ = nullptr;
+  QAction* brush_select_action_ = nullptr;
+  QAction* lasso_select_action_ = nullptr;
+  QAction* handle_action_ = nullptr;
+  bool rebuilding_ = false;
+  Eigen::Vector3d drag_start_translate_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace formwork_gui

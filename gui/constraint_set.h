@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+// The constraints the user builds with the GUI's tools, kept as the user made them (a curve is
+// its clicked control vertices, not the path between them) and turned into the constraints
+// document of docs/constraints.md for each solve, so the GUI's solve, a saved session and
+// `formwork deform` read exactly the same setup.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <QObject>
+#include <nlohmann/json.hpp>
+
+#include "formwork/deformation.h"
+#include "formwork/mesh.h"
+#include "formwork/surface_path.h"
+
+namespace formwork_gui {
+
+struct ToolConstraint {
+  /// "length", "normal_curvature", "path_curvature" (on a curve), "area" (on a patch) or
+  /// "position" (a handle).
+  std::string type = "length";
+  std::string name;  ///< optional, shown in reports
+  /// Curves: the clicked vertices, joined by shortest paths along edges
+  /// (formwork::ShortestSurfacePath); closed joins the last to the first.
+  std::vector<int> control_vertices;
+  bool closed = false;
+  std::vector<int> faces;     ///< area
+  std::vector<int> vertices;  ///< position: the handle
+  Eigen::Vector3d translate = Eigen::Vector3d::Zero();  ///< position
+  /// Scalar constraints: `value` is a factor of the value on the input mesh, or an absolute
+  /// target in the mesh's units.
+  bool use_factor = true;
+  double value = 1.0;
+  std::optional<double> weight;  ///< unset: the energy block's default
+  /// From the last solve: the absolute target and the value measured on its result
+  /// (position: the mean displacement of the handle).
+  std::optional<double> target_value;
+  std::optional<double> achieved;
+};
+
+/// Whether `type` is defined on a curve.
+bool IsCurveType(const std::string& type);
+
+/// The surface path of a curve constraint on `mesh`; throws formwork::Error (from the
+/// selector) with fewer than two control vertices.
+formwork::SurfacePath CurvePath(const formwork::Mesh& mesh, const ToolConstraint& constraint);
+
+/// Solver limits the GUI sets for its solves.
+struct SolveLimits {
+  int max_iterations = 50;
+  int threads = 2;
+};
+
+class ConstraintSet : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit ConstraintSet(QObject* parent = nullptr) : QObject(parent) {}
+
+  int size() const { return static_cast<int>(items_.size()); }
+  const ToolConstraint& at(int index) const { return items_.at(index); }
+  const std::vector<ToolConstraint>& items() const { return items_; }
+  /// Vertices held where they are (hard), sorted.
+  const std::vector<int>& fixed() const { return fixed_; }
+
+  /// Appends; returns the new index.
+  int Add(ToolConstraint constraint);
+  void Replace(int index, ToolConstraint constraint);
+  void Remove(int index);
+  void SetFixed(std::vector<int> vertices);
+  void Clear();
+
+  /// The constraints document (docs/constraints.md) of the set: preservation weights as
+  /// given, `fixed`, one entry per constraint in order (so entry i is item i and its report
+  /// label is "constraints[i] (...)"), and the solver limits.
+  nlohmann::json ToSetupJson(const SolveLimits& limits, double conformal = 1.0, double areal = 1.0) const;
+
+  /// Takes target and achieved values from a deformation's report (matched by entry index).
+  void SetOutcomes(const std::vector<formwork::ConstraintOutcome>& outcomes);
+  /// Forgets them (the setup changed since).
+  void ClearOutcomes();
+
+ Q_SIGNALS:
+  /// Items were added, removed or edited (not just outcomes).
+  void Changed();
+  void OutcomesChanged();
+
+ private:
+  std::vector<ToolConstraint> items_;
+  std::vector<int> fixed_;
+};
+
+}  // namespace formwork_gui

@@ -1,0 +1,336 @@
+// SPDX-License-Identifier: MIT
+// The constraint tools and weight painting on bunny00, driven the way a user drives them: mouse
+// events on the 3D view at the pixels where known vertices appear. A curve drawn by clicks gets
+// a length factor of 0.5 and is solved; a painting drag must change exactly the vertices under
+// the brush, as computed here from the brush radius and VTK's own projection of the vertices;
+// undo must restore the field. Each state is saved as a PNG that the ctest entries after this
+// one check with check_screenshot.py.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QApplication>
+#include <QDir>
+#include <QMainWindow>
+#include <QMouseEvent>
+#include <QSlider>
+#include <QSpinBox>
+#include <QSurfaceFormat>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUndoStack>
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+
+#include "build_tree_plugins.h"
+#include "constraint_dock.h"
+#include "constraint_set.h"
+#include "constraint_solver.h"
+#include "formwork/mesh_io.h"
+#include "formwork/selection.h"
+#include "formwork/session.h"
+#include "mesh_view.h"
+#include "paint_dock.h"
+#include "paint_tool.h"
+#include "screenshot.h"
+#include "tools/curve_tool.h"
+#include "tools/selection_tool.h"
+#include "tools/tool_docks.h"
+#include "tools/view_picking.h"
+
+namespace formwork_gui {
+namespace {
+
+constexpr int kViewWidth = 640;
+constexpr int kViewHeight = 480;
+// Few Gauss-Newton steps, to keep the test short. Halving a curve across bunny00 converges
+// slowly (linearly): measured length ratios 0.645 after 8 steps, 0.561 after 25; a solve is
+// deterministic, so the tolerance below is what 8 steps reach.
+constexpr int kSolveIterations = 8;
+
+const formwork::Mesh& Bunny() {
+  static const formwork::Mesh mesh = formwork::ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/bunny00.off");
+  return mesh;
+}
+
+std::string ShotPath(const std::string& name) { return std::string(FORMWORK_GUI_TOOLS_SHOT_DIR) + "/" + name; }
+
+// A window like the application's: the view in the middle, the tool docks beside it.
+struct Workbench {
+  QMainWindow window;
+  QUndoStack undo;
+  MeshView* view = nullptr;
+  ToolDocks* docks = nullptr;
+  ConstraintDock* constraints = nullptr;
+  PaintDock* paint = nullptr;
+
+  Workbench() {
+    view = new MeshView(&window);
+    window.setCentralWidget(view);
+    view->setFixedSize(kViewWidth, kViewHeight);
+    docks = new ToolDocks(window, *view, &undo, formwork::testing::BuildTreePlugins());
+    constraints = &docks->constraints();
+    paint = &docks->paint();
+    view->SetMesh(Bunny());
+    docks->SetMesh(Bunny());
+    window.show();
+    QApplication::setActiveWindow(&window);
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(&window));
+    view->setFocus();
+    view->renderWindow()->Render();
+  }
+};
+
+// Widget coordinates of every vertex through VTK's own world -> display transform (not the
+// tools' matrix code), and the display depth.
+struct Projection {
+  std::vector<Eigen::Vector2d> xy;
+  std::vector<double> depth;
+};
+Projection ProjectWithRenderer(MeshView& view, const formwork::Mesh& mesh) {
+  Projection projection;
+  vtkRenderer* renderer = view.renderer();
+  const int height = view.renderWindow()->GetSize()[1];
+  const double ratio = view.devicePixelRatioF();
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    const Eigen::Vector3d p = mesh.point(v);
+    renderer->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
+    renderer->WorldToDisplay();
+    const double* d = renderer->GetDisplayPoint();
+    projection.xy.emplace_back(d[0] / ratio, (height - 1 - d[1]) / ratio);
+    projection.depth.push_back(d[2]);
+  }
+  return projection;
+}
+
+// The vertex a user sees near widget point `target`: of the vertices projecting within 2 pixels
+// of it, the nearest to the camera.
+int VisibleVertexNear(const Projection& projection, Eigen::Vector2d target) {
+  int best = -1;
+  for (size_t v = 0; v < projection.xy.size(); ++v) {
+    if ((projection.xy[v] - target).norm() > 2.0) continue;
+    if (best < 0 || projection.depth[v] < projection.depth[best]) best = static_cast<int>(v);
+  }
+  return best;
+}
+
+QPoint Pixel(const Projection& projection, int v) {
+  return QPoint(static_cast<int>(std::lround(projection.xy[v].x())), static_cast<int>(std::lround(projection.xy[v].y())));
+}
+
+void SendMove(QWidget* widget, QPoint position) {
+  QMouseEvent move(QEvent::MouseMove, position, widget->mapToGlobal(position), Qt::NoButton, Qt::LeftButton,
+                   Qt::NoModifier);
+  QApplication::sendEvent(widget, &move);
+}
+
+void SaveAndCheck(MeshView& view, const std::string& name) {
+  const std::string path = ShotPath(name);
+  SaveScreenshot(view, QString::fromStdString(path));
+  const QImage image(QString::fromStdString(path));
+  ASSERT_FALSE(image.isNull()) << path;
+  EXPECT_EQ(image.size(), QSize(kViewWidth, kViewHeight));
+}
+
+TEST(ConstraintTools, CurveDrawnByClicksWithLengthFactorHalfIsSolved) {
+  Workbench bench;
+  MeshView& view = *bench.view;
+  ConstraintDock& dock = *bench.constraints;
+  const Projection projection = ProjectWithRenderer(view, Bunny());
+
+  // Three vertices across the bunny's body, where the user would click.
+  std::vector<int> expected;
+  for (const Eigen::Vector2d& target : {Eigen::Vector2d(0.36 * kViewWidth, 0.55 * kViewHeight),
+                                       Eigen::Vector2d(0.50 * kViewWidth, 0.50 * kViewHeight),
+                                       Eigen::Vector2d(0.64 * kViewWidth, 0.58 * kViewHeight)}) {
+    const int v = VisibleVertexNear(projection, target);
+    ASSERT_GE(v, 0) << "no vertex near (" << target.x() << ", " << target.y() << ")";
+    expected.push_back(v);
+  }
+
+  dock.curve_action()->trigger();
+  ASSERT_TRUE(dock.curve_tool().active());
+  for (int v : expected) {
+    QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, Pixel(projection, v));
+    QTest::qWait(300);  // no double click
+  }
+  EXPECT_EQ(dock.curve_tool().controls(), expected);
+  SaveAndCheck(view, "tools_curve_drawn.png");
+  QTest::keyClick(&view, Qt::Key_Return);
+  ASSERT_EQ(dock.constraints().size(), 1);
+  EXPECT_EQ(dock.constraints().at(0).type, "length");
+  EXPECT_EQ(dock.constraints().at(0).control_vertices, expected);
+
+  // The user types 0.5 into the value cell of the curve's row.
+  QTableWidget& table = dock.table();
+  ASSERT_EQ(table.rowCount(), 1);
+  table.item(0, ConstraintDock::kValue)->setText(QStringLiteral("0.5"));
+  ASSERT_TRUE(dock.constraints().at(0).use_factor);
+  ASSERT_DOUBLE_EQ(dock.constraints().at(0).value, 0.5);
+  // At the default weight 1 the length energy (relative to the rest length) balances the
+  // preservation energies of the whole bunny and halving a curve is a compromise; the user
+  // makes the constraint dominate.
+  table.item(0, ConstraintDock::kWeight)->setText(QStringLiteral("100"));
+  ASSERT_EQ(dock.constraints().at(0).weight, std::optional<double>(100.0));
+
+  dock.max_iterations().setValue(kSolveIterations);
+  dock.Solve();
+  QTRY_VERIFY_WITH_TIMEOUT(dock.result() != nullptr, 600000);
+  const formwork::DeformationResult& result = *dock.result();
+  ASSERT_TRUE(result.positions.allFinite());
+
+  const formwork::SurfacePath path = formwork::ShortestSurfacePath(Bunny(), expected, false);
+  formwork::Mesh deformed = Bunny();
+  deformed.SetPositions(result.positions);
+  const double before = path.Length(Bunny());
+  const double after = path.Length(deformed);
+  const double ratio = after / before;
+  std::printf("curve length: input %.6g, result %.6g, ratio %.6g (target 0.5) after %d iterations, %s\n", before,
+              after, ratio, result.total_iterations, result.summary.termination.c_str());
+  EXPECT_NEAR(ratio, 0.5, 0.16);
+  EXPECT_LT(ratio, 0.7);
+
+  // The list shows the achieved value the engine measured, which is the length above.
+  ASSERT_EQ(result.constraints.size(), 1u);
+  EXPECT_NEAR(result.constraints[0].achieved, after, 1e-9 * before);
+  EXPECT_NEAR(result.constraints[0].target, 0.5 * before, 1e-9 * before);
+  ASSERT_TRUE(dock.constraints().at(0).achieved.has_value());
+  EXPECT_EQ(table.item(0, ConstraintDock::kAchieved)->text(), QString::number(result.constraints[0].achieved, 'g', 6));
+  EXPECT_EQ(table.item(0, ConstraintDock::kTarget)->text(), QString::number(result.constraints[0].target, 'g', 6));
+  SaveAndCheck(view, "tools_curve_solved.png");
+
+  // The setup saved in a session is the one solved: the engine reads it back as the same path.
+  formwork::Session session = formwork::NewSession("bunny00.off");
+  dock.StoreIn(session);
+  const formwork::DeformationSetup parsed = formwork::ParseDeformationSetup(session.setup, Bunny(), "session");
+  ASSERT_EQ(parsed.constraints.size(), 1u);
+  EXPECT_DOUBLE_EQ(parsed.constraints[0].path.Length(Bunny()), before);
+  ASSERT_TRUE(session.result.has_value());
+  EXPECT_EQ(session.result->positions, result.positions);
+}
+
+TEST(PaintTool, DragChangesExactlyTheVerticesUnderTheBrushAndUndoRestoresThem) {
+  Workbench bench;
+  MeshView& view = *bench.view;
+  PaintTool& tool = bench.paint->tool();
+  bench.paint->radius().setValue(22.0);
+  bench.paint->strength().setValue(0.75);
+  ASSERT_EQ(tool.settings().radius, 22.0);
+  ASSERT_EQ(tool.settings().falloff, BrushFalloff::kSmooth);
+  ASSERT_EQ(tool.settings().mode, BrushMode::kAdd);
+  const Eigen::VectorXd unpainted = tool.values();
+  ASSERT_TRUE((unpainted.array() == 1.0).all());
+
+  bench.paint->paint_action()->trigger();
+  ASSERT_TRUE(tool.active());
+  const Projection projection = ProjectWithRenderer(view, Bunny());
+
+  // A drag across the body through four visible vertices; the brush dabs at each event. A
+  // vertex counts as visible when the surface pick at its pixel snaps back to it (a vertex
+  // near the target with the smallest depth can still lie behind a large front triangle, and
+  // with triangles of a pixel or two, rounding to the event's whole pixel can move the snap to
+  // a neighbour).
+  std::vector<int> dab_vertices;
+  for (double x : {0.40, 0.45, 0.50, 0.55}) {
+    const Eigen::Vector2d target(x * kViewWidth, 0.52 * kViewHeight);
+    std::vector<int> candidates;
+    for (size_t v = 0; v < projection.xy.size(); ++v) {
+      if ((projection.xy[v] - target).norm() <= 6.0) candidates.push_back(static_cast<int>(v));
+    }
+    std::sort(candidates.begin(), candidates.end(),
+              [&](int a, int b) { return projection.depth[a] < projection.depth[b]; });
+    int chosen = -1;
+    for (int v : candidates) {
+      if (PickVertex(view, Bunny(), QPointF(Pixel(projection, v))) == std::optional<int>(v)) {
+        chosen = v;
+        break;
+      }
+    }
+    ASSERT_GE(chosen, 0) << "no visible vertex near x = " << x;
+    dab_vertices.push_back(chosen);
+  }
+  QTest::mousePress(&view, Qt::LeftButton, Qt::NoModifier, Pixel(projection, dab_vertices[0]));
+  for (size_t i = 1; i < dab_vertices.size(); ++i) SendMove(&view, Pixel(projection, dab_vertices[i]));
+  QTest::mouseRelease(&view, Qt::LeftButton, Qt::NoModifier, Pixel(projection, dab_vertices.back()));
+
+  // Expected: for every dab, the vertices connected to the dab's vertex through edges inside
+  // the disc (strictly) of the brush radius around the event position, each raised by
+  // strength * (1 - t^2)^2.
+  const double radius = 22.0, strength = 0.75;
+  const formwork::TriMesh& om = Bunny().om();
+  Eigen::VectorXd expected_values = unpainted;
+  std::set<int> expected;
+  double closest_to_rim = 1e9;
+  for (int seed : dab_vertices) {
+    const QPoint pixel = Pixel(projection, seed);
+    const Eigen::Vector2d centre(pixel.x(), pixel.y());
+    const auto distance = [&](int v) { return (projection.xy[v] - centre).norm(); };
+    std::set<int> reached{seed};
+    std::vector<int> stack{seed};
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (const auto n : om.vv_range(om.vertex_handle(v))) {
+        closest_to_rim = std::min(closest_to_rim, std::abs(distance(n.idx()) - radius));
+        if (distance(n.idx()) < radius && reached.insert(n.idx()).second) stack.push_back(n.idx());
+      }
+    }
+    for (int v : reached) {
+      const double t = distance(v) / radius;
+      expected_values[v] += strength * (1 - t * t) * (1 - t * t);
+      expected.insert(v);
+    }
+  }
+  // A vertex on the rim would make "under the brush" depend on rounding.
+  ASSERT_GT(closest_to_rim, 1e-6);
+
+  std::set<int> changed;
+  for (Eigen::Index v = 0; v < tool.values().size(); ++v) {
+    if (tool.values()[v] != unpainted[v]) changed.insert(static_cast<int>(v));
+  }
+  std::printf("painted %zu vertices in %zu dabs (radius %.1f px)\n", changed.size(), dab_vertices.size(), radius);
+  EXPECT_GT(changed.size(), 4u * dab_vertices.size());
+  EXPECT_EQ(changed, expected);
+  for (int v : expected) EXPECT_NEAR(tool.values()[v], expected_values[v], 1e-9) << "vertex " << v;
+  const Eigen::VectorXd painted = tool.values();
+  SaveAndCheck(view, "tools_painted.png");
+
+  // One stroke, one undoable edit.
+  ASSERT_EQ(bench.undo.count(), 1);
+  bench.undo.undo();
+  EXPECT_EQ(tool.values(), unpainted);
+  bench.undo.redo();
+  EXPECT_EQ(tool.values(), painted);
+
+  // Saved in the session and read back bit for bit.
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+  formwork::Session session = formwork::NewSession(std::string(FORMWORK_TEST_MESH_DIR) + "/bunny00.off");
+  tool.StoreIn(session);
+  const std::string session_path = dir.filePath("bunny.session.json").toStdString();
+  formwork::WriteSession(session, session_path);
+  const formwork::Session read = formwork::ReadSession(session_path);
+  ASSERT_EQ(read.fields.count(kAdaptiveWeightsField), 1u);
+  EXPECT_EQ(read.fields.at(kAdaptiveWeightsField).values, painted);
+  bench.undo.undo();
+  tool.LoadFrom(read, session_path);
+  EXPECT_EQ(tool.values(), painted);
+}
+
+}  // namespace
+}  // namespace formwork_gui
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  return RUN_ALL_TESTS();
+}
