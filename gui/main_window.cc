@@ -36,6 +36,9 @@
 #include "formwork/version.h"
 #include "histogram_widget.h"
 #include "map_range_panel.h"
+#ifdef FORMWORK_GUI_HAVE_PYTHON
+#include "python_console_host.h"
+#endif
 #include "workbench_document.h"
 #include "workbench_maps.h"
 #include "workbench_settings.h"
@@ -259,6 +262,9 @@ void MainWindow::CreateDocks() {
   AddDock(QStringLiteral("map_range_dock"), tr("Map range"), range_panel_);
   histogram_ = new HistogramWidget(this);
   AddDock(QStringLiteral("histogram_dock"), tr("Histogram"), histogram_);
+#ifdef FORMWORK_GUI_HAVE_PYTHON
+  AddPythonConsoleDock(*this);  // starts Python when first shown (python_console_host.h)
+#endif
   connect(range_panel_, &MapRangePanel::rangeChanged, this, &MainWindow::OnRangeChanged);
 }
 

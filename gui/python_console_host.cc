@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: MIT
+#include "python_console_host.h"
+
+#include <memory>
+
+#include <QLabel>
+#include <QPointer>
+#include <QVBoxLayout>
+#include <vtkRenderWindow.h>
+
+#include "formwork/error.h"
+#include "formwork/session.h"
+#include "main_window.h"
+#include "mesh_view.h"
+#include "python_console.h"
+#include "screenshot.h"
+#include "workbench_document.h"
+
+namespace formwork_gui {
+
+const formwork::Mesh* MainWindowScriptHost::CurrentMesh() const {
+  const WorkbenchDocument* document = window_->document();
+  return document->has_mesh() ? &document->mesh() : nullptr;
+}
+
+void MainWindowScriptHost::ReplaceMesh(formwork::Mesh mesh) {
+  WorkbenchDocument* document = window_->document();
+  if (!document->has_mesh()) throw formwork::Error("formwork.gui.set_mesh", "no mesh is open");
+  if (document->session().kind == formwork::SessionKind::kPaneling) {
+    throw formwork::Error("formwork.gui.set_mesh", "a paneling session's result is its panels, not a mesh");
+  }
+  const formwork::Mesh& source = document->source_mesh();
+  if (mesh.num_vertices() != source.num_vertices() || mesh.num_faces() != source.num_faces() ||
+      mesh.faces() != source.faces()) {
+    throw formwork::Error("formwork.gui.set_mesh",
+                          "the mesh must keep the open document's vertices and faces (" +
+                              std::to_string(source.num_vertices()) + " vertices, " +
+                              std::to_string(source.num_faces()) + " faces, same order); got " +
+                              std::to_string(mesh.num_vertices()) + " vertices, " +
+                              std::to_string(mesh.num_faces()) + " faces");
+  }
+  formwork::SessionResult result;
+  result.positions = mesh.positions();
+  result.report = nlohmann::json{{"source", "formwork.gui.set_mesh"}};
+  document->Push(new SetResultCommand(document, std::move(result), "Set mesh from the console"));
+}
+
+void MainWindowScriptHost::RefreshView() { window_->view()->Redraw(); }
+
+void MainWindowScriptHost::SaveViewScreenshot(const QString& path) { SaveScreenshot(*window_->view(), path); }
+
+void MainWindowScriptHost::WriteSessionSnapshot(const std::string& path) const {
+  const WorkbenchDocument* document = window_->document();
+  if (document->session().source.empty()) throw formwork::Error("formwork.gui.session", "no document is open");
+  formwork::WriteSession(document->session(), path);
+}
+
+std::optional<std::string> MainWindowScriptHost::SessionFile() const {
+  const QString& path = window_->document()->session_path();
+  if (path.isEmpty()) return std::nullopt;
+  return path.toStdString();
+}
+
+std::optional<std::string> MainWindowScriptHost::SourceFile() const {
+  const std::string& source = window_->document()->session().source;
+  if (source.empty()) return std::nullopt;
+  return source;
+}
+
+namespace {
+
+// The dock's content: empty until first shown, then the console. Owns the host, and detaches
+// it from formwork.gui when the window goes away.
+class ConsolePane : public QWidget {
+ public:
+  ConsolePane(MainWindow* window, QWidget* parent) : QWidget(parent), host_(window) {
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+  }
+  ~ConsolePane() override {
+    if (CurrentScriptHost() == &host_) SetScriptHost(nullptr);
+  }
+
+  void Start() {
+    if (started_) return;
+    started_ = true;
+    try {
+      auto* console = new PythonConsole(ScriptingInterpreter(), this);
+      layout()->addWidget(console);
+      setFocusProxy(console);
+      SetScriptHost(&host_);
+    } catch (const std::exception& e) {
+      auto* label = new QLabel(QString("The Python console is not available: %1").arg(e.what()), this);
+      label->setWordWrap(true);
+      layout()->addWidget(label);
+    }
+  }
+
+ private:
+  MainWindowScriptHost host_;
+  bool started_ = false;
+};
+
+}  // namespace
+
+QDockWidget* AddPythonConsoleDock(MainWindow& window) {
+  auto* pane = new ConsolePane(&window, nullptr);
+  QDockWidget* dock = window.AddDock("python_console_dock", "Python console", pane, Qt::BottomDockWidgetArea);
+  QObject::connect(dock, &QDockWidget::visibilityChanged, pane, [pane](bool visible) {
+    if (visible) pane->Start();
+  });
+  // Closed until asked for (a saved layout that had it open opens it again).
+  dock->hide();
+  return dock;
+}
+
+}  // namespace formwork_gui

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+// formwork.gui's view of the main window: the ScriptHost (python_console_module.h) on a
+// MainWindow's WorkbenchDocument and view. A script's set_mesh is an edit of the document like
+// any other (one undo step), so Edit > Undo takes it back.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <QDockWidget>
+
+#include "python_console_module.h"
+
+namespace formwork_gui {
+
+class MainWindow;
+
+/// Adds the "Python console" dock to `window` (bottom, toggled in View > Panels; closed unless
+/// the saved layout had it open). The console
+/// and the embedded interpreter start when the dock is first shown, so a window that never
+/// shows it (the --screenshot path) never starts Python; from then on formwork.gui works on
+/// this window. If CPython cannot start, the dock shows the one-line reason instead.
+QDockWidget* AddPythonConsoleDock(MainWindow& window);
+
+class MainWindowScriptHost : public ScriptHost {
+ public:
+  /// `window` must outlive the host.
+  explicit MainWindowScriptHost(MainWindow* window) : window_(window) {}
+
+  /// The mesh the view shows (the source moved to the result, if any).
+  const formwork::Mesh* CurrentMesh() const override;
+  /// Pushes a SetResultCommand with `mesh`'s positions. Refuses (formwork::Error) a mesh whose
+  /// vertex count or faces differ from the document's: a result keeps the source's
+  /// connectivity (open a new file to change it).
+  void ReplaceMesh(formwork::Mesh mesh) override;
+  void RefreshView() override;
+  void SaveViewScreenshot(const QString& path) override;
+  /// The document's session written by formwork::WriteSession to `path` (unsaved edits
+  /// included), for formwork.gui.session().
+  void WriteSessionSnapshot(const std::string& path) const override;
+  std::optional<std::string> SessionFile() const override;
+  std::optional<std::string> SourceFile() const override;
+
+ private:
+  MainWindow* window_;
+};
+
+}  // namespace formwork_gui
