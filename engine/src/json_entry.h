@@ -38,6 +38,19 @@ inline Json ParseJsonText(const std::string& text, const std::string& path, cons
     const size_t colon = message.rfind(": ");
     throw Error(SourceLocation(path, line),
                 "invalid JSON: " + (colon == std::string::npos ? message : message.substr(colon + 2)));
+  } catch (const Json::out_of_range& e) {
+    // A number beyond double's range ("1e999"): nlohmann names the token but not where it is,
+    // so the line is that of the token's first occurrence.
+    const std::string message = e.what();
+    const size_t open = message.find('\''), close = message.rfind('\'');
+    int line = 0;
+    if (open != std::string::npos && close > open + 1) {
+      const size_t at = text.find(message.substr(open + 1, close - open - 1));
+      if (at != std::string::npos) line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+    }
+    const size_t bracket = message.find("] ");
+    const std::string what = bracket == std::string::npos ? message : message.substr(bracket + 2);
+    throw Error(line > 0 ? SourceLocation(path, line) : path, "invalid JSON: " + what);
   }
 }
 

@@ -103,6 +103,21 @@ TEST(DeformationSetup, FileErrorsNameTheLine) {
     EXPECT_EQ(message.rfind(path + ":4: invalid JSON", 0), 0u) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos);
   }
+  // A number beyond double's range is nlohmann's out_of_range, not a parse error: it must
+  // still be one line naming the file and the line of the number.
+  {
+    std::ofstream stream(path);
+    stream << "{\n  \"weights\": {\n    \"areal\": 1e999\n  }\n}\n";
+  }
+  try {
+    ReadDeformationSetup(path, sphere);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(path + ":3: invalid JSON: number overflow", 0), 0u) << message;
+    EXPECT_NE(message.find("1e999"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos);
+  }
   std::filesystem::remove(path);
   EXPECT_THROW(ReadDeformationSetup("/nonexistent/c.json", sphere), Error);
 }
