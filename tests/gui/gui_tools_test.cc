@@ -27,6 +27,7 @@
 #include <QTest>
 #include <QUndoStack>
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkPolyData.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 
@@ -323,6 +324,42 @@ TEST(PaintTool, DragChangesExactlyTheVerticesUnderTheBrushAndUndoRestoresThem) {
   bench.undo.undo();
   tool.LoadFrom(read, session_path);
   EXPECT_EQ(tool.values(), painted);
+}
+
+TEST(ConstraintTools, SliderStartsALiveSolveAndCancelKeepsThePreviousResult) {
+  Workbench bench;
+  ConstraintDock& dock = *bench.constraints;
+  ToolConstraint curve;
+  curve.control_vertices = {100, 20000};
+  dock.constraints().Add(curve);
+  dock.SelectRow(0);
+  ASSERT_TRUE(dock.factor_slider().isEnabled());
+  dock.max_iterations().setValue(200);
+
+  int iterations_seen = -1;
+  bool cancelled = false;
+  QObject::connect(&dock.runner(), &SolveRunner::Progress, [&](int iteration, double) { iterations_seen = iteration; });
+  QObject::connect(&dock.runner(), &SolveRunner::Cancelled, [&](bool superseded) { cancelled = !superseded; });
+  // Moving the slider sets the factor at once and starts the solve after a quiet time.
+  dock.factor_slider().setValue(80);
+  EXPECT_DOUBLE_EQ(dock.constraints().at(0).value, 0.8);
+  EXPECT_FALSE(dock.runner().running());
+  QTRY_VERIFY_WITH_TIMEOUT(dock.runner().running(), 10000);
+  QTRY_VERIFY_WITH_TIMEOUT(iterations_seen >= 1, 120000);
+  dock.Cancel();
+  QTRY_VERIFY_WITH_TIMEOUT(cancelled, 120000);
+  EXPECT_FALSE(dock.runner().running());
+  // Nothing was solved before: the view still shows the input, and there is no result.
+  EXPECT_EQ(dock.result(), nullptr);
+  vtkPolyData* shown = bench.view->poly_data();
+  ASSERT_NE(shown, nullptr);
+  ASSERT_EQ(shown->GetNumberOfPoints(), Bunny().num_vertices());
+  for (int v = 0; v < Bunny().num_vertices(); v += 97) {
+    double p[3];
+    shown->GetPoint(v, p);
+    EXPECT_EQ(Eigen::Vector3d(p[0], p[1], p[2]), Bunny().point(v)) << "vertex " << v;
+  }
+  EXPECT_LT(iterations_seen, 200);
 }
 
 }  // namespace
