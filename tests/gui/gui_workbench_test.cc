@@ -342,6 +342,38 @@ TEST_F(BunnyWindowTest, ShadingModesSwitchTheActorsProperty) {
   EXPECT_EQ(normals->GetNumberOfTuples(), window.document()->mesh().num_vertices());
 }
 
+// On a coarse sphere flat shading shows the facets: many pixels change against smooth shading.
+TEST(Shading, FlatShowsTheFacetsOfACoarseSphere) {
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+  MainWindow window(nullptr, /*use_settings=*/false);
+  window.ShowMesh(formwork::MakeIcosphere(1.0, 1), "sphere.off");
+  ShowForShots(window);
+  SaveScreenshot(*window.view(), dir.filePath("smooth.png"));
+  window.flat_action()->trigger();
+  SaveScreenshot(*window.view(), dir.filePath("flat.png"));
+  const QImage smooth(dir.filePath("smooth.png"));
+  const QImage flat(dir.filePath("flat.png"));
+  ASSERT_EQ(smooth.size(), flat.size());
+  auto distance = [](QRgb a, QRgb b) {
+    return std::max({std::abs(qRed(a) - qRed(b)), std::abs(qGreen(a) - qGreen(b)),
+                     std::abs(qBlue(a) - qBlue(b))});
+  };
+  int on_sphere = 0, changed = 0;
+  for (int y = 0; y < smooth.height(); ++y) {
+    // The background gradient is vertical: one colour per row, that of the row's end.
+    const QRgb background = smooth.pixel(0, y);
+    for (int x = 0; x < smooth.width(); ++x) {
+      const QRgb a = smooth.pixel(x, y), b = flat.pixel(x, y);
+      if (distance(a, background) <= 6) continue;
+      ++on_sphere;
+      if (distance(a, b) > 8) ++changed;
+    }
+  }
+  ASSERT_GT(on_sphere, 10000);
+  EXPECT_GT(changed, on_sphere / 5) << changed << " of " << on_sphere;
+}
+
 TEST_F(BunnyWindowTest, ReflectionLinesFollowTheCamera) {
   ShowForShots(window);
   ASSERT_TRUE(window.ShowMap("kappa1"));
