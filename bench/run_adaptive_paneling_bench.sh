@@ -7,7 +7,7 @@
 # (report.json sample_thresholds.visibility_seconds; target <= 30 s on 2 cores), the whole run,
 # cost and panel-type counts of each. The whole process runs under /usr/bin/time.
 #
-# usage: [CASE=hypar|subd_roof] [SIZE=0.55] [SPACING=2] [MODE=full|single-discrete]
+# usage: [CASE=hypar|subd_roof] [SIZE=0.55] [SPACING=2] [MODE=full|single-discrete] [GROUND=-8]
 #        bench/run_adaptive_paneling_bench.sh [BUILD_DIR] [VARIANTS]
 #   VARIANTS: "global adaptive" (default), or one of them. MODE=single-discrete runs one
 #   discrete step at the targets (the visibility computation is the same as in a full run).
@@ -20,6 +20,7 @@ CASE=${CASE:-hypar}
 SIZE=${SIZE:-0.55}
 SPACING=${SPACING:-2}
 MODE=${MODE:-full}
+GROUND=${GROUND:--8}
 PYTHON=${PYTHON:-/usr/bin/python3.11}
 OUT=${OUT:-/tmp/formwork-adaptive-bench}
 FORMWORK=$BUILD/bin/formwork
@@ -29,12 +30,13 @@ mkdir -p "$case_dir"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 echo "load average before the runs: $(cut -d' ' -f1-3 /proc/loadavg)"
 "$PYTHON" "$ROOT/scripts/make_panel_design.py" "$CASE" --panel-size "$SIZE" --out "$case_dir" --force > /dev/null
-# The adaptive variant: the same design plus adaptive_thresholds. Ground paths 2 m below the
-# lowest point of the 60 x 40 m roofs: along the front (y = -26 m) and along one end (x = 36 m).
-"$PYTHON" - "$case_dir/$CASE.json" "$case_dir/$CASE-adaptive.json" "$SPACING" <<'PY'
+# The adaptive variant: the same design plus adaptive_thresholds. Ground paths at z = GROUND
+# (-8: 2 m below the hypar's lowest point; 0 for subd_roof): along the front of the 60 x 40 m
+# roofs (y = -26 m) and along one end (x = 36 m).
+"$PYTHON" - "$case_dir/$CASE.json" "$case_dir/$CASE-adaptive.json" "$SPACING" "$GROUND" <<'PY'
 import json, sys
 design = json.load(open(sys.argv[1]))
-ground = -8.0
+ground = float(sys.argv[4])
 design["adaptive_thresholds"] = {
     "kink_deg": {"visibility": [1, 6]},
     "visibility": {
