@@ -256,10 +256,10 @@ PanelingResult MakeResult(const State& state, const PanelingDesign& design) {
     sum += distance;
   }
   result.mean_deviation = network.num_samples() > 0 ? sum / network.num_samples() : 0.0;
-  result.sample_thresholds = MakeSampleThresholdReport(state, measure);
   result.crease_edges = state.creases.edges();
   result.crease_kink = MakeKinkStatistics(measure.crease_kinks);
   result.smooth_kink = MakeKinkStatistics(measure.smooth_kinks);
+  result.sample_thresholds = MakeSampleThresholdReport(state, measure);
   return result;
 }
 
@@ -286,10 +286,10 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
   state.reference = &reference;
   state.network = BuildCurveNetwork(reference, design.layout, design.samples_per_edge);
   const int num_samples = state.network.num_samples();
-  state.targets = ResolveSampleThresholds(design, reference, state.network, options.num_threads);
   state.creases = CreaseSides(design.reference, reference, design.layout, state.network,
                               DesignCreaseEdges(design, reference, state.network));
   state.creases.SharpenNormals(design.reference, reference, &state.network);
+  state.targets = ResolveSampleThresholds(design, reference, state.network, options.num_threads);
   const int n = state.num_segments();
   state.d = Eigen::VectorXd::Zero(num_samples);
   state.sample_normals = state.network.normals;

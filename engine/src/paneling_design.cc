@@ -271,10 +271,10 @@ PanelingDesign DesignFromJson(const Json& json, const std::string& path) {
     const std::string layout_path = ResolvePath(layout, base);
     design.reference = reference.Select([&] { return ReadMesh(reference_path); });
     design.layout = layout.Select([&] { return ReadPolygonLayout(layout_path); });
+  }
   if (root.Has("adaptive_thresholds")) {
     design.adaptive = ParseAdaptiveThresholds(root.Child("adaptive_thresholds"), path, base, scale,
                                               design.reference.num_vertices());
-  }
   }
   if (scale != 1.0 && !subdivision) {
     design.reference.SetPositions(design.reference.positions() * scale);
