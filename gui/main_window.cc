@@ -33,9 +33,14 @@
 #include "formwork/atomic_file.h"
 #include "formwork/error.h"
 #include "formwork/mesh_io.h"
+#include "formwork/plugin_loader.h"
 #include "formwork/version.h"
 #include "histogram_widget.h"
 #include "map_range_panel.h"
+#include "constraint_dock.h"
+#include "paint_dock.h"
+#include "paint_tool.h"
+#include "tools/tool_docks.h"
 #ifdef FORMWORK_GUI_HAVE_PYTHON
 #include "python_console_host.h"
 #endif
@@ -257,11 +262,66 @@ void MainWindow::CreateActions() {
           [this](int index) { ShowMap(map_combo_->itemData(index).toString()); });
 }
 
+void MainWindow::CreateToolDocks() {
+  tool_docks_ = new ToolDocks(*this, *view_, document_->undo_stack(), formwork::GlobalPluginRegistry());
+  // Closed until the user opens them (View > Panels or the Tools toolbar), like the console:
+  // a first start shows the whole view.
+  for (QDockWidget* dock : {static_cast<QDockWidget*>(&tool_docks_->constraints()),
+                            static_cast<QDockWidget*>(&tool_docks_->paint())}) {
+    dock->hide();
+    panels_menu_->addAction(dock->toggleViewAction());
+  }
+  // The painted weights are the document's "adaptive_weights" field: every dab, undo and redo
+  // of a stroke is mirrored into the document (the strokes' own commands are on the document's
+  // undo stack already), and a field set elsewhere (console, session) reaches the brush.
+  PaintTool& paint = tool_docks_->paint().tool();
+  connect(&paint, &PaintTool::ValuesChanged, this, [this, &paint] {
+    if (loading_tool_state_) return;  // the brush follows the document, not the other way
+    const FieldValue current = document_->field(kAdaptiveWeightsField);
+    if (current && current->values.size() == paint.values().size() &&
+        current->values == paint.values()) {
+      return;
+    }
+    formwork::SessionField field;
+    field.values = paint.values();
+    document_->PreviewField(kAdaptiveWeightsField, field);
+  });
+  connect(document_, &WorkbenchDocument::fieldChanged, this, [this, &paint](const QString& name) {
+    if (name != QLatin1String(kAdaptiveWeightsField)) return;
+    const FieldValue field = document_->field(kAdaptiveWeightsField);
+    const formwork::Mesh& mesh = document_->source_mesh();
+    if (!field) {  // removed (an undo back to before the first stroke): the brush's 1 everywhere
+      loading_tool_state_ = true;
+      paint.SetMesh(mesh);
+      loading_tool_state_ = false;
+      return;
+    }
+    if (field->domain != "vertex" || field->values.size() != mesh.num_vertices()) return;
+    if (field->values.size() == paint.values().size() && field->values == paint.values()) return;
+    loading_tool_state_ = true;
+    paint.SetMeshAndValues(mesh, field->values);
+    loading_tool_state_ = false;
+  });
+}
+
+void MainWindow::StoreToolStateInDocument() {
+  // The constraint dock keeps its constraint list and last solve itself; a session saved after
+  // using it must hold them. Untouched (no constraint, no solve), the document's own setup and
+  // result (e.g. from the opened session) stay.
+  ConstraintDock& constraints = tool_docks_->constraints();
+  if (constraints.constraints().size() == 0 && !constraints.result()) return;
+  formwork::Session from_tools = document_->session();
+  constraints.StoreIn(from_tools);
+  document_->ApplySetup(from_tools.setup);
+  if (from_tools.result) document_->ApplyResult(from_tools.result);
+}
+
 void MainWindow::CreateDocks() {
   range_panel_ = new MapRangePanel(this);
   AddDock(QStringLiteral("map_range_dock"), tr("Map range"), range_panel_);
   histogram_ = new HistogramWidget(this);
   AddDock(QStringLiteral("histogram_dock"), tr("Histogram"), histogram_);
+  CreateToolDocks();
 #ifdef FORMWORK_GUI_HAVE_PYTHON
   AddPythonConsoleDock(*this);  // starts Python when first shown (python_console_host.h)
 #endif
@@ -401,6 +461,7 @@ bool MainWindow::SaveSessionAs(const QString& chosen) {
   view["camera"] = CameraToJson(view_->renderer()->GetActiveCamera());
   document_->SetViewState(view);
   try {
+    StoreToolStateInDocument();
     document_->SaveAs(path);
   } catch (const std::exception& error) {
     QMessageBox::critical(this, tr("Cannot save session"), QString::fromStdString(error.what()));
@@ -508,6 +569,17 @@ void MainWindow::OnRangeChanged(MapRange range) {
 void MainWindow::OnDocumentReset() {
   maps_->Invalidate();
   view_->SetMesh(document_->mesh());
+  loading_tool_state_ = true;
+  tool_docks_->SetMesh(document_->source_mesh());
+  try {
+    tool_docks_->LoadFrom(document_->session(), document_->session_path().toStdString());
+    loading_tool_state_ = false;
+  } catch (const std::exception& error) {
+    loading_tool_state_ = false;
+    // The document checked its fields when it read the session, so this is unexpected; the
+    // brush then starts from 1 everywhere.
+    statusBar()->showMessage(QString::fromStdString(error.what()), kStatusMessageMs);
+  }
   const nlohmann::json& view = document_->session().view;
   QString map;
   if (view.is_object()) {

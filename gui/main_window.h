@@ -28,6 +28,8 @@ class QMenu;
 
 namespace formwork_gui {
 
+class ToolDocks;
+
 class HistogramWidget;
 class MapRangePanel;
 class WorkbenchDocument;
@@ -80,6 +82,8 @@ class MainWindow : public QMainWindow {
   void SaveWindowSettings() const;
 
   MeshView* view() const { return view_; }
+  /// The constraint and painting docks (closed until shown).
+  ToolDocks* tool_docks() const { return tool_docks_; }
   WorkbenchDocument* document() const { return document_; }
   MapRangePanel* range_panel() const { return range_panel_; }
   HistogramWidget* histogram() const { return histogram_; }
@@ -103,6 +107,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void CreateActions();
+  void CreateToolDocks();
+  void StoreToolStateInDocument();
   void CreateDocks();
   void RestoreViewOptions();
   void SaveViewOption(const char* key, const QVariant& value) const;
@@ -119,6 +125,11 @@ class MainWindow : public QMainWindow {
   bool use_settings_;
   WorkbenchDocument* document_ = nullptr;
   std::unique_ptr<WorkbenchMaps> maps_;
+  // The constraint and painting docks; they keep their own constraint list and stroke
+  // history, written into the session on save and read back on open.
+  ToolDocks* tool_docks_ = nullptr;
+  // True while the brush is given the document's field (its echo must not come back).
+  bool loading_tool_state_ = false;
   MeshView* view_ = nullptr;
   QLabel* counts_label_ = nullptr;
   QMenu* file_menu_ = nullptr;

@@ -51,6 +51,10 @@
 #include "main_window.h"
 #include "map_range_panel.h"
 #include "mesh_view.h"
+#include "constraint_dock.h"
+#include "paint_dock.h"
+#include "paint_tool.h"
+#include "tools/tool_docks.h"
 #include "screenshot.h"
 #include "workbench_document.h"
 #include "workbench_settings.h"
@@ -554,6 +558,51 @@ TEST(WorkbenchSettings, AddDockPutsAToggleInViewPanels) {
     }
   }
   EXPECT_TRUE(listed);
+}
+
+// The tool docks live in the main window, closed, listed in View > Panels, and the brush and
+// the document share one "adaptive_weights" field in both directions.
+TEST(WorkbenchTools, DocksAreListedAndTheBrushSharesTheDocumentsWeights) {
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+  const QString mesh_path = dir.filePath("sphere.off");
+  formwork::WriteMesh(formwork::MakeIcosphere(1.0, 2), mesh_path.toStdString());
+  MainWindow window(nullptr, /*use_settings=*/false);
+  ASSERT_TRUE(window.OpenFile(mesh_path));
+  ASSERT_NE(window.tool_docks(), nullptr);
+  ConstraintDock& constraints = window.tool_docks()->constraints();
+  PaintTool& brush = window.tool_docks()->paint().tool();
+  EXPECT_FALSE(constraints.isVisible());
+  int listed = 0;
+  for (QAction* view_action : window.menu(MainWindow::MenuId::kView)->actions()) {
+    if (QMenu* submenu = view_action->menu()) {
+      for (QAction* action : submenu->actions()) {
+        listed += action == constraints.toggleViewAction() ||
+                  action == window.tool_docks()->paint().toggleViewAction();
+      }
+    }
+  }
+  EXPECT_EQ(listed, 2);
+  WorkbenchDocument* document = window.document();
+  // Opening a mesh paints nothing: no field appears by itself.
+  EXPECT_FALSE(document->field("adaptive_weights"));
+
+  // Document -> brush.
+  const int n = document->mesh().num_vertices();
+  const Eigen::VectorXd weights = Ramp(n, 0.5).array() + 0.25;
+  document->Push(new SetFieldCommand(document, "adaptive_weights", VertexField(weights)));
+  EXPECT_TRUE(BitwiseEqual(brush.values(), weights));
+
+  // Brush -> document (what a stroke's command does), and undo of the field edit reaches the
+  // brush again.
+  brush.AssignValues({0, 5}, {3.0, 4.0});
+  ASSERT_TRUE(document->field("adaptive_weights"));
+  EXPECT_EQ(document->field("adaptive_weights")->values[0], 3.0);
+  EXPECT_EQ(document->field("adaptive_weights")->values[5], 4.0);
+  EXPECT_EQ(document->field("adaptive_weights")->values[1], weights[1]);
+  document->undo_stack()->undo();  // the SetFieldCommand: back to no field
+  EXPECT_FALSE(document->field("adaptive_weights"));
+  EXPECT_TRUE(BitwiseEqual(brush.values(), Eigen::VectorXd::Ones(n)));
 }
 
 }  // namespace
