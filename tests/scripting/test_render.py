@@ -152,7 +152,7 @@ def test_panel_out_writes_the_cli_files(design, tmp_path):
     out = tmp_path / "out"
     report = formwork.panel(design, mode="greedy", threads=1, out=out)
     assert sorted(p.name for p in out.iterdir()) == ["mold_reuse.png", "panels.mtl", "panels.obj", "panels.png",
-                                                     "report.json"]
+                                                     "report.json", "samples.csv"]
     assert json.loads((out / "report.json").read_text()) == report
     assert report["mode"] == "greedy" and report["panels"] > 0
     obj = (out / "panels.obj").read_text()
@@ -168,7 +168,8 @@ def test_panel_out_writes_the_cli_files(design, tmp_path):
 def test_panel_out_refuses_existing_files(design, tmp_path):
     out = tmp_path / "out"
     formwork.panel(design, mode="greedy", threads=1, out=out, render=False)
-    assert sorted(p.name for p in out.iterdir()) == ["panels.mtl", "panels.obj", "report.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["panels.mtl", "panels.obj", "report.json",
+                                                      "samples.csv"]
     before = (out / "report.json").read_text()
     with pytest.raises(formwork.Error, match="report.json: the file exists; refusing to overwrite it "
                                              r"\(pass overwrite=True\)"):
@@ -197,6 +198,7 @@ def test_panel_out_files_match_the_cli(design, tmp_path):
     assert without_times(tmp_path / "python" / "report.json") == without_times(tmp_path / "cli" / "report.json")
     assert (tmp_path / "python" / "panels.obj").read_text() == (tmp_path / "cli" / "panels.obj").read_text()
     assert (tmp_path / "python" / "panels.mtl").read_text() == (tmp_path / "cli" / "panels.mtl").read_text()
+    assert (tmp_path / "python" / "samples.csv").read_text() == (tmp_path / "cli" / "samples.csv").read_text()
 
 
 def test_panel_out_without_display_warns_and_skips_renders(design, tmp_path):
@@ -207,4 +209,5 @@ def test_panel_out_without_display_warns_and_skips_renders(design, tmp_path):
         formwork.panel({design!r}, mode="greedy", threads=1, out={str(out)!r})
         """)], capture_output=True, text=True, env=environment, timeout=240, check=True)
     assert "not rendering" in child.stderr and "xvfb-run" in child.stderr
-    assert sorted(p.name for p in out.iterdir()) == ["panels.mtl", "panels.obj", "report.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["panels.mtl", "panels.obj", "report.json",
+                                                      "samples.csv"]
