@@ -72,6 +72,25 @@ SetCoverChoice MakeChoice(const SetCoverProblem& problem, int k, std::vector<int
   return choice;
 }
 
+// Fills `solution`'s uncovered elements, chosen sets (in depot order, empty ones left out) and
+// total cost from its assignment, which both gather steps compute element by element.
+void CollectChoices(const SetCoverProblem& problem, const std::vector<int>& depot,
+                    SetCoverSolution& solution) {
+  std::vector<std::vector<int>> assigned(problem.sets.size());
+  for (int e = 0; e < static_cast<int>(solution.assignment.size()); ++e) {
+    if (solution.assignment[e] == -1) {
+      solution.uncovered.push_back(e);
+    } else {
+      assigned[solution.assignment[e]].push_back(e);
+    }
+  }
+  for (int k : depot) {
+    if (assigned[k].empty()) continue;
+    solution.chosen.push_back(MakeChoice(problem, k, std::move(assigned[k])));
+    solution.total_cost += solution.chosen.back().cost;
+  }
+}
+
 }  // namespace
 
 void ValidateSetCoverProblem(const SetCoverProblem& problem) {
@@ -242,19 +261,7 @@ SetCoverSolution GatherSetCover(const SetCoverProblem& problem, const std::vecto
     }
   }
 
-  std::vector<std::vector<int>> assigned(m);
-  for (int e = 0; e < n; ++e) {
-    if (solution.assignment[e] == -1) {
-      solution.uncovered.push_back(e);
-    } else {
-      assigned[solution.assignment[e]].push_back(e);
-    }
-  }
-  for (int k : depot) {
-    if (assigned[k].empty()) continue;
-    solution.chosen.push_back(MakeChoice(problem, k, std::move(assigned[k])));
-    solution.total_cost += solution.chosen.back().cost;
-  }
+  CollectChoices(problem, depot, solution);
   return solution;
 }
 
@@ -323,19 +330,7 @@ SetCoverSolution GatherSetCoverFrom(const SetCoverProblem& problem, const SetCov
       ++load[best];
     }
   }
-  std::vector<std::vector<int>> assigned(m);
-  for (int e = 0; e < n; ++e) {
-    if (solution.assignment[e] == -1) {
-      solution.uncovered.push_back(e);
-    } else {
-      assigned[solution.assignment[e]].push_back(e);
-    }
-  }
-  for (int k : depot) {
-    if (assigned[k].empty()) continue;
-    solution.chosen.push_back(MakeChoice(problem, k, std::move(assigned[k])));
-    solution.total_cost += solution.chosen.back().cost;
-  }
+  CollectChoices(problem, depot, solution);
   return solution;
 }
 

@@ -5,26 +5,20 @@
 #include <cmath>
 #include <limits>
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "formwork/error.h"
+#include "triangle_aabb_tree.h"
 
 namespace formwork {
 namespace {
 
-using Kernel = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<Kernel::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>;
-using Traits = CGAL::AABB_traits<Kernel, Primitive>;
-using AabbTree = CGAL::AABB_tree<Traits>;
-
-Kernel::Point_3 ToPoint(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+using triangle_aabb::AabbTree;
+using triangle_aabb::Kernel;
+using triangle_aabb::ToPoint;
+using triangle_aabb::Triangles;
 
 // Share of a segment, measured from the point, left out of the occlusion test: the point lies
 // on the surface, so without it the triangles under the point would always hide it.
