@@ -10,7 +10,7 @@
 
 #include "formwork/error.h"
 #include "formwork/paneling_design.h"
-#include "test_files.h"
+#include "flat_square_design.h"
 
 namespace formwork {
 namespace {
@@ -19,43 +19,12 @@ using testing::TemporaryFolder;
 
 constexpr double kDegree = M_PI / 180.0;
 
-// The reference: the square [0, 2]^2 of z = 0 as 4 x 4 quads split into triangles; the layout:
-// 2 x 2 quads whose corners are reference vertices (as scripts/make_panel_design.py writes).
-std::string ReferenceObj() {
-  std::string text;
-  for (int j = 0; j <= 4; ++j) {
-    for (int i = 0; i <= 4; ++i) text += "v " + std::to_string(0.5 * i) + " " + std::to_string(0.5 * j) + " 0\n";
-  }
-  for (int j = 0; j < 4; ++j) {
-    for (int i = 0; i < 4; ++i) {
-      const int a = 1 + i + 5 * j, b = a + 1, c = a + 6, d = a + 5;
-      text += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
-      text += "f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(d) + "\n";
-    }
-  }
-  return text;
-}
-
-const char* kLayoutObj =
-    "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nv 0 2 0\nv 1 2 0\nv 2 2 0\n"
-    "f 1 2 5 4\nf 2 3 6 5\nf 4 5 8 7\nf 5 6 9 8\n";
-
-// A folder with ref.obj and layout.obj; designs are written next to them.
-class DesignFolder {
+// ref.obj and layout.obj of the flat square; designs are written next to them.
+class DesignFolder : public testing::FlatSquareDesignFolder {
  public:
-  DesignFolder() {
-    folder_.Write("ref.obj", ReferenceObj());
-    folder_.Write("layout.obj", kLayoutObj);
-  }
-  std::string Write(const std::string& name, const std::string& text) const { return folder_.Write(name, text); }
-  std::string File(const std::string& name) const { return folder_.File(name); }
-  // A design with the two required keys and `more` (",\"key\": value ...") appended.
   std::string Design(const std::string& more, const std::string& name = "design.json") const {
-    return Write(name, "{\"reference\": \"ref.obj\", \"layout\": \"layout.obj\"" + more + "}");
+    return WriteDesign(more, name);
   }
-
- private:
-  TemporaryFolder folder_;
 };
 
 TEST(PanelingDesign, MinimalDesignGetsTheDocumentedDefaults) {

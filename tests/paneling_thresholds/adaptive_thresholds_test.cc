@@ -14,51 +14,22 @@
 #include "formwork/error.h"
 #include "formwork/paneling_design.h"
 #include "formwork/reference_surface.h"
-#include "test_files.h"
+#include "flat_square_design.h"
 
 namespace formwork {
 namespace {
 
-using testing::TemporaryFolder;
 
 constexpr double kDegree = M_PI / 180.0;
 
-// F: the square [0, 2]^2 of z = 0 as 4 x 4 quads split into triangles (25 vertices); the
-// layout: 2 x 2 quads on it. With 1 sample per edge: 9 corners + 12 edges = 21 samples.
-std::string ReferenceObj() {
-  std::string text;
-  for (int j = 0; j <= 4; ++j) {
-    for (int i = 0; i <= 4; ++i) text += "v " + std::to_string(0.5 * i) + " " + std::to_string(0.5 * j) + " 0\n";
-  }
-  for (int j = 0; j < 4; ++j) {
-    for (int i = 0; i < 4; ++i) {
-      const int a = 1 + i + 5 * j, b = a + 1, c = a + 6, d = a + 5;
-      text += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
-      text += "f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(d) + "\n";
-    }
-  }
-  return text;
-}
-
-const char* kLayoutObj =
-    "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nv 0 2 0\nv 1 2 0\nv 2 2 0\n"
-    "f 1 2 5 4\nf 2 3 6 5\nf 4 5 8 7\nf 5 6 9 8\n";
-
-class DesignFolder {
+// F and the layout: the flat square of flat_square_design.h. With 1 sample per edge the
+// network has 9 corners + 12 edges = 21 samples.
+class DesignFolder : public testing::FlatSquareDesignFolder {
  public:
-  DesignFolder() {
-    folder_.Write("ref.obj", ReferenceObj());
-    folder_.Write("layout.obj", kLayoutObj);
-  }
-  std::string Write(const std::string& name, const std::string& text) const { return folder_.Write(name, text); }
   // A design with 1 sample per edge and `adaptive` as its adaptive_thresholds entry.
   std::string Design(const std::string& adaptive) const {
-    return Write("design.json", "{\"reference\": \"ref.obj\", \"layout\": \"layout.obj\", \"samples_per_edge\": 1, "
-                                "\"adaptive_thresholds\": " + adaptive + "}");
+    return WriteDesign(", \"samples_per_edge\": 1, \"adaptive_thresholds\": " + adaptive);
   }
-
- private:
-  TemporaryFolder folder_;
 };
 
 struct Resolved {
