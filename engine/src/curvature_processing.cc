@@ -123,7 +123,8 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
   // which only hold off rigid drift) re-initialized on the previous round's result, the
   // curvature targets unchanged; a round that does not raise sigma is discarded and ends the
   // iteration. Without this, a conflict between targets and metric can let the metric drift
-  // round after round away from the targets (kappa2 -> -kappa2 on the tube of the tests: 0.83
+  // round after round away from the targets (kappa2 -> -kappa2 on the tube of the tests with
+  // k_conf = 1: 0.83
   // after one solve, -0.55 after three).
   DeformationSetup setup = CurvatureDeformationSetup(mesh, spec, targets);
   setup.reinitializations = 0;

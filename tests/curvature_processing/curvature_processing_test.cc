@@ -158,11 +158,12 @@ TEST(CurvatureProcessing, Table31RowsOnTheRevolutionModel) {
       {{"kappa1 -> 2", 0.944, {Constant(2.0, std::nullopt)}}, 0.9 * 0.944},
       {{"kappa2 -> 0", 0.858, {Constant(std::nullopt, 0.0)}}, 0.9 * 0.858},
       {{"kappa1,2 -> 1.5", 0.999, {Constant(1.5, 1.5)}}, 0.9 * 0.999},
-      // Below 0.9 of the thesis: negating kappa2 turns the bulges into saddles and the neck into
-      // a bulge, i.e. it inverts the profile while the circumferential curvature 1/r must stay
-      // consistent with the radius; the metric regularization resists (measured 0.825 after the
-      // first solve; re-initialization rounds lower it and are discarded).
-      {{"kappa2 -> -kappa2", 0.988, {Negate2()}}, 0.79},
+      // Negating kappa2 asks the bulges for saddles whose negative curvature would be the
+      // circumferential one, which no surface of revolution has; the rest (the neck becomes a
+      // bulge) is realizable. With k_conf = 1 this row reached 0.825 and kappa1 -> 2 0.865:
+      // the undominated curvature terms bent the tube into a worse local minimum (see
+      // CurvatureProcessingSpec::conformal), which this bound catches.
+      {{"kappa2 -> -kappa2", 0.988, {Negate2()}}, 0.9 * 0.988},
   };
   for (const Expectation& e : rows) {
     const CurvatureProcessingResult result = RunRow(model.mesh, model.fixed, e.row);
@@ -171,6 +172,45 @@ TEST(CurvatureProcessing, Table31RowsOnTheRevolutionModel) {
     // The fixed ring stays exactly in place.
     for (int v : model.fixed) EXPECT_EQ(result.mesh.point(v), model.mesh.point(v));
   }
+}
+
+// Realizable targets with a known answer: a uniform scaling by 1/2 doubles every curvature and
+// keeps every angle, so the conformal energy does not resist it and the curvature energy's
+// scale alone decides whether the result is the sphere of radius 1/2 and the cylinder of
+// radius 1/2 (an error in the energy's curvature units or its per-vertex weights would stop
+// short of them).
+TEST(CurvatureProcessing, SphereWithBothCurvaturesDoubledBecomesTheHalfSphere) {
+  const Mesh sphere = MakeIcosphere(1.0, 3);
+  const Row row{"sphere kappa1,2 -> 2", 1.0, {Constant(2.0, 2.0)}};
+  const CurvatureProcessingResult result = RunRow(sphere, {}, row);
+  // Measured 0.9995 (k_conf = 10) and 1.0000 (k_conf = 1); the soft positions (k_pos = 1e-3)
+  // hold the radius a little above 1/2 (0.4981 to 0.4990).
+  EXPECT_GT(result.sigma, 0.99);
+  const Positions x = result.mesh.positions();
+  const Eigen::RowVector3d centre = x.colwise().mean();
+  for (int v = 0; v < x.rows(); ++v) {
+    EXPECT_NEAR((x.row(v) - centre).norm(), 0.5, 0.005) << "vertex " << v;
+    EXPECT_NEAR(result.layers[0].achieved.kappa1[v], 2.0, 0.1) << "vertex " << v;
+    EXPECT_NEAR(result.layers[0].achieved.kappa2[v], 2.0, 0.1) << "vertex " << v;
+  }
+}
+
+TEST(CurvatureProcessing, CylinderWithKappa1DoubledHalvesItsRadius) {
+  const Mesh cylinder = MakeCylinder(1.0, 3.0, 12, 32);
+  const Row row{"cylinder kappa1 -> 2 kappa1", 1.0, {Scale1(2.0)}};
+  const CurvatureProcessingResult result = RunRow(cylinder, {}, row);
+  EXPECT_GT(result.sigma, 0.999);  // measured 1.0000
+  const Positions x = result.mesh.positions();
+  const Eigen::RowVector3d centre = x.colwise().mean();
+  const CurvatureTargets& before = result.layers[0].original;
+  for (int v = 0; v < x.rows(); ++v) {
+    EXPECT_NEAR(std::hypot(x(v, 0) - centre(0), x(v, 1) - centre(1)), 0.5, 1e-3) << "vertex " << v;
+    EXPECT_NEAR(result.layers[0].achieved.kappa1[v], 2.0 * before.kappa1[v], 2e-3) << "vertex " << v;
+    EXPECT_NEAR(result.layers[0].achieved.kappa2[v], 0.0, 1e-3) << "vertex " << v;
+  }
+  // Uniform scaling: the height halves as well (axial distances are what conformality keeps
+  // in proportion to the radius).
+  EXPECT_NEAR(x.col(2).maxCoeff() - x.col(2).minCoeff(), 1.5, 0.01);
 }
 
 TEST(CurvatureProcessing, ReinitializationRaisesSigma) {
@@ -301,11 +341,11 @@ TEST(CurvatureProcessing, BunnyClampCrossScaleEnhance) {
   std::cout << "clamp interval [" << -bound << ", " << bound << "]\n";
   const std::vector<Expectation> rows = {
       {{"bunny clamp", 0.821, {clamp}}, 0.9 * 0.821},
-      // Below 0.9 of the thesis on the decimated bunny (measured 0.754 and 0.267; the full
-      // bunny's numbers are in bench/curvature_bench.sh): the Gauss-Newton line search takes
-      // ever shorter steps on the irregular decimated triangles and stops by eps_F.
-      {{"bunny cross-scale", 0.963, {cross}}, 0.72},
-      {{"bunny enhance", 0.721, {enhance}}, 0.24},
+      // Measured 0.896 (0.754 with k_conf = 1).
+      {{"bunny cross-scale", 0.963, {cross}}, 0.9 * 0.963},
+      // Below 0.9 of the thesis on the decimated bunny (measured 0.420; 0.267 with k_conf = 1;
+      // the full bunny's numbers are in bench/curvature_bench.sh); the cause is not found yet.
+      {{"bunny enhance", 0.721, {enhance}}, 0.38},
   };
   for (const Expectation& e : rows) {
     const CurvatureProcessingResult result = RunRow(bunny, base, e.row);

@@ -76,7 +76,11 @@ struct CurvatureLayer {
 struct CurvatureProcessingSpec {
   std::vector<CurvatureLayer> layers;  ///< at least one
   std::vector<int> fixed;              ///< vertices held in place (sorted, unique)
-  double conformal = 1.0;  ///< k_conf, dominant (3.6)
+  /// k_conf, dominant (3.6). E_conf is normalized by the surface area (3.10), E_pc (3.12) is
+  /// not: at k_conf = 1 the curvature terms outweigh the metric about a hundredfold and
+  /// Gauss-Newton bends the tube of the tests into a worse local minimum (kappa2 -> -kappa2:
+  /// sigma 0.825 at k_conf = 1, 0.841 at 3, 0.955 at 10; kappa1 -> 2: 0.865, 0.890, 0.966).
+  double conformal = 10.0;
   /// k_areal, very small (3.6: "a very small optimization weight k_areal for all our examples").
   double areal = 1e-4;
   /// k_pos of soft positions of all vertices (3.19). Unset: 0 when vertices are fixed, else
