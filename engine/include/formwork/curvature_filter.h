@@ -76,10 +76,11 @@ struct CurvatureLayer {
 struct CurvatureProcessingSpec {
   std::vector<CurvatureLayer> layers;  ///< at least one
   std::vector<int> fixed;              ///< vertices held in place (sorted, unique)
-  /// k_conf, dominant (3.6). E_conf is normalized by the surface area (3.10), E_pc (3.12) is
-  /// not: at k_conf = 1 the curvature terms outweigh the metric about a hundredfold and
-  /// Gauss-Newton bends the tube of the tests into a worse local minimum (kappa2 -> -kappa2:
-  /// sigma 0.825 at k_conf = 1, 0.841 at 3, 0.955 at 10; kappa1 -> 2: 0.865, 0.890, 0.966).
+  /// k_conf, dominant (3.6). E_conf is normalized by the surface area (3.10) and is 2 at the
+  /// identity; E_pc (3.12) is not: on the tube of the tests it starts at 62 (kappa2 ->
+  /// -kappa2) and 22 (kappa1 -> 2). At k_conf = 1 Gauss-Newton then bends the tube into a
+  /// worse local minimum. Measured sigma for those two rows: 0.825 and 0.865 at k_conf = 1,
+  /// 0.841 and 0.890 at 3, 0.955 and 0.966 at 10, 0.887 and 0.665 at 30.
   double conformal = 10.0;
   /// k_areal, very small (3.6: "a very small optimization weight k_areal for all our examples").
   double areal = 1e-4;
