@@ -303,6 +303,33 @@ TEST(CurvatureProcessing, OneSidedClampOnFandiskRoundsConcaveCorners) {
   EXPECT_LE((after.kappa2.array() < -5).count(), (before.kappa2.array() < -5).count());
 }
 
+TEST(CurvatureProcessing, OneSidedClampOnTheFullFandiskMakesNoNewDents) {
+  // The full fandisk (6,475 vertices) with kappa in [-5, inf]. At k_conf = 1 the solve pushed
+  // the concave creases' excess bending into a few small vertices next to them that had met
+  // the clamp before (vertex 114: barycentric area a fifth of the median, kappa2 -2.8 before,
+  // -49.9 after, moved by six mean edge lengths). What is asserted: no vertex that met the
+  // clamp before ends below it by more than 10 % of the bound, and the worst concave
+  // curvature is within 2x the bound (measured -9.2 from -172.5 with k_conf = 10).
+  const Mesh fandisk = ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/fandisk.off");
+  CurvatureFilter clamp = Make("clamp");
+  clamp.min = -5.0;
+  const Row row{"full fandisk clamp [-5, inf]", 0.0, {clamp}};
+  const CurvatureProcessingResult result = RunRow(fandisk, {}, row, 2);
+  const CurvatureTargets& before = result.layers[0].original;
+  const CurvatureTargets& after = result.layers[0].achieved;
+  int new_dents = 0, still_below = 0;
+  for (Eigen::Index v = 0; v < before.kappa2.size(); ++v) {
+    if (before.kappa2[v] >= -5.0 && after.kappa2[v] < -5.5) ++new_dents;
+    if (before.kappa2[v] < -5.0 && after.kappa2[v] < -5.5) ++still_below;
+  }
+  std::cout << "full fandisk kappa2: min before " << before.kappa2.minCoeff() << ", after "
+            << after.kappa2.minCoeff() << "; " << new_dents << " new vertices below -5.5, " << still_below
+            << " of " << (before.kappa2.array() < -5).count() << " concave vertices still below -5.5\n";
+  EXPECT_EQ(new_dents, 0);
+  EXPECT_GT(after.kappa2.minCoeff(), -10.0);
+  EXPECT_GT(result.sigma, 0.98);
+}
+
 const Mesh& SmallBunny() {
   static const Mesh bunny = Decimated(ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/bunny00.off"), 2500);
   return bunny;
