@@ -49,6 +49,16 @@ target_sources(formwork_gui_core PRIVATE
   workbench_document.cc
   workbench_maps.cc
   workbench_settings.cc)
+# The paneling view: run with progress and cancel, panels by type or mold, mold reuse, sample
+# maps, painted and visibility-based kink thresholds, export (docs/gui.md, "Paneling").
+target_sources(formwork_gui_core PRIVATE
+  paneling_dock.cc
+  paneling_ground_paths.cc
+  paneling_histogram.cc
+  paneling_runner.cc
+  paneling_threshold_brush.cc
+  paneling_thresholds.cc
+  paneling_view.cc)
 target_include_directories(formwork_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formwork_gui_core PUBLIC formwork_engine Qt5::Widgets Qt5::OpenGL
                       ${VTK_LIBRARIES})

@@ -40,6 +40,7 @@
 #include "constraint_dock.h"
 #include "paint_dock.h"
 #include "paint_tool.h"
+#include "paneling_dock.h"
 #include "tools/tool_docks.h"
 #ifdef FORMWORK_GUI_HAVE_PYTHON
 #include "python_console_host.h"
@@ -322,6 +323,7 @@ void MainWindow::CreateDocks() {
   histogram_ = new HistogramWidget(this);
   AddDock(QStringLiteral("histogram_dock"), tr("Histogram"), histogram_);
   CreateToolDocks();
+  InstallPanelingPanel(*this);  // paneling_dock.h: the dock and Tools > Paneling
 #ifdef FORMWORK_GUI_HAVE_PYTHON
   AddPythonConsoleDock(*this);  // starts Python when first shown (python_console_host.h)
 #endif

@@ -128,6 +128,36 @@ if(TARGET formwork_python_embed)
     FIXTURES_REQUIRED gui_console_png TIMEOUT 60)
 endif()
 
+# The paneling view (gui_paneling_test.cc) on a small design the test writes: a run through the
+# dock with its signals, panel types and molds as drawn, the mold-reuse histogram, sample maps,
+# save, export, undo, cancel, a kink-threshold stroke and ground-path visibility; screenshots
+# checked afterwards.
+set(_paneling_shots ${CMAKE_CURRENT_BINARY_DIR}/paneling_shots)
+file(MAKE_DIRECTORY ${_paneling_shots})
+set(_paneling_pngs paneling_types.png paneling_kink.png paneling_painted.png paneling_visibility.png)
+add_executable(gui_paneling_test gui_paneling_test.cc)
+target_link_libraries(gui_paneling_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
+target_compile_definitions(gui_paneling_test PRIVATE FORMWORK_GUI_PANELING_SHOT_DIR="${_paneling_shots}")
+set_target_properties(gui_paneling_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+vtk_module_autoinit(TARGETS gui_paneling_test MODULES ${_vtk_modules})
+add_test(NAME gui.paneling.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_paneling_pngs}
+         WORKING_DIRECTORY ${_paneling_shots})
+add_test(NAME gui.paneling
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 $<TARGET_FILE:gui_paneling_test> --gtest_color=no)
+set_tests_properties(gui.paneling.clean PROPERTIES FIXTURES_SETUP gui_paneling_clean)
+set_tests_properties(gui.paneling PROPERTIES
+  FIXTURES_REQUIRED gui_paneling_clean FIXTURES_SETUP gui_paneling_png
+  TIMEOUT 600 RESOURCE_LOCK xvfb
+  # The panel types of this build only (the engine's plugin folder).
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb;FORMWORK_PLUGIN_PATH=")
+foreach(_png IN LISTS _paneling_pngs)
+  add_test(NAME gui.paneling.check.${_png}
+           COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_paneling_shots}/${_png}
+                   --size 640x480 --min-colours 20 --min-mesh-fraction 0.05)
+  set_tests_properties(gui.paneling.check.${_png} PROPERTIES FIXTURES_REQUIRED gui_paneling_png TIMEOUT 60)
+endforeach()
+
 if(NOT FORMWORK_HAVE_MESHES)
   return()
 endif()

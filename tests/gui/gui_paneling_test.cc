@@ -1,0 +1,375 @@
+// SPDX-License-Identifier: MIT
+// The paneling view of the workbench on a small design written here: an 8 x 4 m strip that is
+// flat on one half and bent on the other (z = 0.08 x^2 for x > 0), 4 x 2 panels, so a run
+// gives planes and cylinders. The run goes through the dock and its signals as a user's would;
+// the checks read what VTK draws (the panel actor's cell colours) and what the document holds
+// (the session's report and fields), so they fail if the view or the undo step is wrong.
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileInfo>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUndoStack>
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkCellData.h>
+#include <vtkPolyData.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "formwork/error.h"
+#include "formwork/paneling_output.h"
+#include "formwork/session.h"
+#include "main_window.h"
+#include "mesh_view.h"
+#include "paint_brush.h"
+#include "paneling_dock.h"
+#include "paneling_ground_paths.h"
+#include "paneling_histogram.h"
+#include "paneling_threshold_brush.h"
+#include "paneling_thresholds.h"
+#include "paneling_view.h"
+#include "screenshot.h"
+#include "tools/view_picking.h"
+#include "workbench_document.h"
+#include "workbench_settings.h"
+
+namespace formwork_gui {
+namespace {
+
+const QSize kShotSize(640, 480);
+constexpr int kRunTimeoutMs = 120000;
+
+std::string ShotPath(const std::string& name) { return std::string(FORMWORK_GUI_PANELING_SHOT_DIR) + "/" + name; }
+
+// The strip as reference OBJ (the layout grid refined 4 x 4, so every layout vertex is a
+// reference vertex), layout OBJ and design JSON in `folder`; returns the design's path.
+std::string WriteStripDesign(const QString& folder) {
+  const double width = 8.0, height = 4.0;
+  const int nu = 4, nv = 2, refine = 4;
+  auto surface = [&](double u, double v) {
+    const double x = (u - 0.5) * width, y = (v - 0.5) * height;
+    return std::make_tuple(x, y, x > 0 ? 0.08 * x * x : 0.0);
+  };
+  auto write_grid = [&](const std::string& path, int cu, int cv, bool triangles) {
+    std::ofstream out(path);
+    out.precision(17);
+    for (int j = 0; j <= cv; ++j) {
+      for (int i = 0; i <= cu; ++i) {
+        const auto [x, y, z] = surface(static_cast<double>(i) / cu, static_cast<double>(j) / cv);
+        out << "v " << x << ' ' << y << ' ' << z << '\n';
+      }
+    }
+    for (int j = 0; j < cv; ++j) {
+      for (int i = 0; i < cu; ++i) {
+        const int a = j * (cu + 1) + i + 1, b = a + 1, c = a + cu + 2, d = a + cu + 1;
+        if (triangles) {
+          out << "f " << a << ' ' << b << ' ' << c << "\nf " << a << ' ' << c << ' ' << d << '\n';
+        } else {
+          out << "f " << a << ' ' << b << ' ' << c << ' ' << d << '\n';
+        }
+      }
+    }
+  };
+  const std::string dir = folder.toStdString();
+  write_grid(dir + "/strip_reference.obj", nu * refine, nv * refine, true);
+  write_grid(dir + "/strip_layout.obj", nu, nv, false);
+  const std::string design = dir + "/strip.json";
+  std::ofstream(design) << R"({"reference": "strip_reference.obj", "layout": "strip_layout.obj",
+    "panel_types": ["panel.plane", "panel.cylinder", "panel.paraboloid"], "iterations": 2})";
+  return design;
+}
+
+struct Bench {
+  QTemporaryDir folder;
+  MainWindow window{nullptr, /*use_settings=*/false};
+  PanelingPanel* panel = nullptr;
+  std::string design;
+
+  Bench() {
+    window.ResizeViewTo(kShotSize, /*fixed=*/true);
+    window.show();
+    design = WriteStripDesign(folder.path());
+    panel = window.findChild<PanelingPanel*>();
+  }
+  WorkbenchDocument& document() { return *window.document(); }
+  const nlohmann::json& report() { return document().session().result->report; }
+
+  // Runs through the dock and waits for its signal; false if it failed or timed out.
+  bool RunAndWait() {
+    QSignalSpy finished(panel, &PanelingPanel::RunFinished);
+    QSignalSpy failed(panel, &PanelingPanel::RunFailed);
+    QTest::mouseClick(panel->run_button(), Qt::LeftButton);
+    if (!finished.wait(kRunTimeoutMs) && finished.isEmpty()) {
+      ADD_FAILURE() << "the run did not finish: " << (failed.isEmpty() ? std::string("timeout")
+                                                                         : failed.front().front().toString().toStdString());
+      return false;
+    }
+    return true;
+  }
+};
+
+std::set<std::tuple<int, int, int>> CellColours(vtkPolyData* data) {
+  std::set<std::tuple<int, int, int>> colours;
+  auto* array = vtkUnsignedCharArray::SafeDownCast(data->GetCellData()->GetArray(0));
+  if (array == nullptr) return colours;
+  for (vtkIdType c = 0; c < array->GetNumberOfTuples(); ++c) {
+    colours.emplace(array->GetValue(3 * c), array->GetValue(3 * c + 1), array->GetValue(3 * c + 2));
+  }
+  return colours;
+}
+
+TEST(PanelingView, RunShowsPanelTypesMoldsSamplesAndUndoRemovesIt) {
+  Bench bench;
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&bench.window));
+  ASSERT_NE(bench.panel, nullptr);
+  ASSERT_TRUE(bench.window.OpenFile(QString::fromStdString(bench.design)));
+  EXPECT_TRUE(bench.panel->isEnabled());
+  const int undo_before = bench.document().undo_stack()->count();
+  ASSERT_TRUE(bench.RunAndWait());
+  ASSERT_TRUE(bench.document().session().result.has_value());
+  const nlohmann::json report = bench.report();
+  const int panels = report.at("panels").get<int>();
+  EXPECT_EQ(panels, 8);
+  EXPECT_EQ(bench.document().undo_stack()->count(), undo_before + 1);  // one step
+
+  // Panel types: one cell per panel, one colour per type that made panels, each the type's.
+  PanelingOverlay& overlay = bench.panel->overlay();
+  ASSERT_TRUE(overlay.showing_panels());
+  vtkPolyData* cells = overlay.panel_poly_data();
+  EXPECT_EQ(cells->GetNumberOfPolys(), panels);
+  int types_used = 0;
+  for (const auto& [type, count] : report.at("by_type").items()) types_used += count.at("panels").get<int>() > 0;
+  EXPECT_GE(types_used, 2) << report.at("by_type").dump();
+  EXPECT_EQ(static_cast<int>(CellColours(cells).size()), types_used);
+  auto* colours = vtkUnsignedCharArray::SafeDownCast(cells->GetCellData()->GetArray(0));
+  ASSERT_NE(colours, nullptr);
+  for (int i = 0; i < panels; ++i) {
+    const Eigen::Vector3d expected = formwork::PanelTypeColour(report["panel_results"][i]["type"]);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(colours->GetValue(3 * i + k), std::lround(255 * expected[k])) << "panel " << i;
+  }
+  EXPECT_EQ(overlay.legend()->GetNumberOfEntries(), types_used);
+  EXPECT_FALSE(bench.window.view()->actor()->GetVisibility());  // the panels replace the surface
+
+  // Mold reuse: the bars add up to the panels, most reused first.
+  const std::vector<MoldReuseChart::Bar>& bars = bench.panel->histogram()->bars();
+  int sum = 0;
+  for (size_t b = 0; b < bars.size(); ++b) {
+    sum += bars[b].panels;
+    if (b > 0) EXPECT_GE(bars[b - 1].panels, bars[b].panels);
+  }
+  EXPECT_EQ(sum, panels);
+  EXPECT_EQ(static_cast<int>(bars.size()), report.at("molds").get<int>());
+  ASSERT_NO_THROW(SaveScreenshot(*bench.window.view(), QString::fromStdString(ShotPath("paneling_types.png"))));
+
+  // By mold: one colour per mold.
+  bench.panel->SetColourBy(PanelingPanel::ColourBy::kMold);
+  EXPECT_EQ(static_cast<int>(CellColours(overlay.panel_poly_data()).size()), report.at("molds").get<int>());
+
+  // Samples coloured by their kink, one point per curve-network sample.
+  bench.panel->SetSampleMap(PanelingPanel::SampleMap::kKink);
+  ASSERT_TRUE(overlay.showing_samples());
+  EXPECT_EQ(overlay.num_samples(), report.at("samples").get<int>());
+  const FieldValue kink = bench.document().field(kSampleKinkField);
+  ASSERT_TRUE(kink.has_value());
+  EXPECT_EQ(kink->domain, "sample");
+  EXPECT_EQ(kink->values.size(), report.at("samples").get<int>());
+  EXPECT_NEAR(kink->values.maxCoeff(), report.at("max_kink_deg").get<double>(), 1e-9);
+  ASSERT_NO_THROW(SaveScreenshot(*bench.window.view(), QString::fromStdString(ShotPath("paneling_kink.png"))));
+
+  // Save writes the result and the sample fields.
+  const QString session_path = bench.folder.filePath("strip.session.json");
+  ASSERT_TRUE(bench.window.SaveSessionAs(session_path));
+  const formwork::Session saved = formwork::ReadSession(session_path.toStdString());
+  ASSERT_TRUE(saved.result.has_value());
+  EXPECT_EQ(saved.result->report.at("panels"), report.at("panels"));
+  EXPECT_EQ(saved.setup.at("mode"), "full");
+  EXPECT_EQ(saved.fields.count(kSampleDivergenceField), 1u);
+
+  // Export: the engine's output folder.
+  const QString out = bench.folder.filePath("out");
+  ASSERT_NO_THROW(bench.panel->ExportTo(out, false));
+  for (const char* file : {"report.json", "panels.obj", "panels.mtl", "samples.csv"}) {
+    EXPECT_TRUE(QFileInfo(QDir(out).filePath(file)).size() > 0) << file;
+  }
+  nlohmann::json exported;
+  std::ifstream(QDir(out).filePath("report.json").toStdString()) >> exported;
+  EXPECT_EQ(exported.at("panels"), report.at("panels"));
+  EXPECT_EQ(exported.at("cost"), report.at("cost"));
+  EXPECT_THROW(bench.panel->ExportTo(out, false), formwork::Error);  // no silent overwrite
+
+  // Undo removes the result and everything shown of it; redo brings it back.
+  bench.document().undo_stack()->undo();
+  EXPECT_FALSE(bench.document().session().result.has_value());
+  EXPECT_FALSE(bench.document().field(kSampleKinkField).has_value());
+  EXPECT_FALSE(overlay.showing_panels());
+  EXPECT_FALSE(overlay.showing_samples());
+  EXPECT_TRUE(bench.panel->histogram()->bars().empty());
+  EXPECT_TRUE(bench.window.view()->actor()->GetVisibility());
+  bench.document().undo_stack()->redo();
+  ASSERT_TRUE(bench.document().session().result.has_value());
+  EXPECT_EQ(bench.report(), report);
+  EXPECT_TRUE(overlay.showing_panels());
+}
+
+TEST(PanelingView, CancelRightAfterStartKeepsThePreviousResult) {
+  Bench bench;
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&bench.window));
+  ASSERT_TRUE(bench.window.OpenFile(QString::fromStdString(bench.design)));
+  bench.panel->mode_combo()->setCurrentIndex(2);  // greedy: the quickest previous result
+  ASSERT_TRUE(bench.RunAndWait());
+  const nlohmann::json previous = bench.report();
+  EXPECT_EQ(previous.at("mode"), "greedy");
+  const int steps = bench.document().undo_stack()->count();
+
+  bench.panel->mode_combo()->setCurrentIndex(0);
+  QSignalSpy cancelled(bench.panel, &PanelingPanel::RunCancelled);
+  QSignalSpy finished(bench.panel, &PanelingPanel::RunFinished);
+  ASSERT_TRUE(bench.panel->Run());
+  EXPECT_FALSE(bench.panel->run_button()->isEnabled());
+  EXPECT_TRUE(bench.panel->cancel_button()->isEnabled());
+  QTest::mouseClick(bench.panel->cancel_button(), Qt::LeftButton);
+  ASSERT_TRUE(cancelled.wait(kRunTimeoutMs) || !cancelled.isEmpty());
+  EXPECT_TRUE(finished.isEmpty());
+  EXPECT_EQ(bench.report(), previous);
+  EXPECT_EQ(bench.document().undo_stack()->count(), steps);
+  EXPECT_TRUE(bench.panel->run_button()->isEnabled());
+  EXPECT_FALSE(bench.panel->cancel_button()->isEnabled());
+  EXPECT_TRUE(bench.panel->overlay().showing_panels());
+  // The window still works: a second run after the cancel finishes.
+  bench.panel->mode_combo()->setCurrentIndex(1);
+  ASSERT_TRUE(bench.RunAndWait());
+  EXPECT_EQ(bench.report().at("mode"), "single-discrete");
+}
+
+TEST(PanelingView, KinkThresholdStrokeChangesOnlyTheVerticesUnderTheBrush) {
+  Bench bench;
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&bench.window));
+  ASSERT_TRUE(bench.window.OpenFile(QString::fromStdString(bench.design)));
+  MeshView& view = *bench.window.view();
+  bench.panel->paint_toggle()->setChecked(true);
+  ThresholdBrush& brush = bench.panel->brush();
+  EXPECT_DOUBLE_EQ(brush.unpainted_value(), 3.0);  // the design's global kink threshold
+  const formwork::Mesh& mesh = bench.document().mesh();
+  view.Redraw();
+  const ProjectedVertices projected = ProjectToWidget(view, mesh.positions());
+  const QPoint centre(view.width() / 2 + 40, view.height() / 2);
+  const std::optional<int> seed = PickVertex(view, mesh, centre);
+  ASSERT_TRUE(seed.has_value());
+  const std::vector<int> expected =
+      VerticesUnderBrush(mesh, projected, *seed, centre, brush.settings().radius);
+  ASSERT_GT(expected.size(), 3u);
+  ASSERT_LT(expected.size(), static_cast<size_t>(mesh.num_vertices()) / 2);
+
+  QSignalSpy strokes(&brush, &ThresholdBrush::StrokeFinished);
+  QTest::mousePress(&view, Qt::LeftButton, Qt::NoModifier, centre);
+  QTest::mouseRelease(&view, Qt::LeftButton, Qt::NoModifier, centre);
+  ASSERT_EQ(strokes.size(), 1);
+  const FieldValue field = bench.document().field(kKinkThresholdField);
+  ASSERT_TRUE(field.has_value());
+  ASSERT_EQ(field->values.size(), mesh.num_vertices());
+  std::vector<int> changed;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (field->values[v] != 3.0) changed.push_back(v);
+  }
+  EXPECT_EQ(changed, expected);
+  for (int v : expected) {
+    EXPECT_GT(field->values[v], 3.0);
+    EXPECT_LE(field->values[v], 3.0 + brush.settings().amount);
+  }
+  EXPECT_EQ(bench.window.current_map(), QStringLiteral("field:kink_threshold_deg"));
+
+  // The run holds the samples to the painted field.
+  const formwork::PanelingDesign design = DesignForRun(bench.document().session());
+  EXPECT_EQ(design.adaptive.kink.source, formwork::ThresholdSource::kField);
+  ASSERT_TRUE(bench.RunAndWait());
+  EXPECT_EQ(bench.report().at("sample_thresholds").at("kink_deg").at("source"), "field");
+  EXPECT_GT(bench.report().at("sample_thresholds").at("kink_deg").at("max").get<double>(), 3.0);
+  ASSERT_NO_THROW(SaveScreenshot(view, QString::fromStdString(ShotPath("paneling_painted.png"))));
+
+  bench.document().undo_stack()->undo();  // the run
+  bench.document().undo_stack()->undo();  // the stroke
+  EXPECT_FALSE(bench.document().field(kKinkThresholdField).has_value());
+}
+
+TEST(PanelingView, GroundPathClicksGiveVisibilityThresholds) {
+  Bench bench;
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&bench.window));
+  ASSERT_TRUE(bench.window.OpenFile(QString::fromStdString(bench.design)));
+  MeshView& view = *bench.window.view();
+  bench.panel->path_toggle()->setChecked(true);
+  const formwork::Mesh& mesh = bench.document().mesh();
+  view.Redraw();
+  // Two clicks across the flat half, then Enter: one path on the ground below them.
+  const ProjectedVertices projected = ProjectToWidget(view, mesh.positions());
+  QPoint a(0, 0), b(0, 0);
+  int va = -1, vb = -1;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    const Eigen::Vector3d p = mesh.point(v);
+    if (std::abs(p.x() + 3.0) < 1e-9 && std::abs(p.y() + 1.0) < 1e-9) va = v;
+    if (std::abs(p.x() + 1.0) < 1e-9 && std::abs(p.y() - 1.0) < 1e-9) vb = v;
+  }
+  ASSERT_GE(va, 0);
+  ASSERT_GE(vb, 0);
+  a = QPoint(std::lround(projected.xy(va, 0)), std::lround(projected.xy(va, 1)));
+  b = QPoint(std::lround(projected.xy(vb, 0)), std::lround(projected.xy(vb, 1)));
+  QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, a);
+  QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, b);
+  QTest::keyClick(&view, Qt::Key_Return);
+  const std::vector<formwork::GroundPath>& paths = bench.panel->ground_paths().paths();
+  ASSERT_EQ(paths.size(), 1u);
+  ASSERT_EQ(paths[0].points.size(), 2u);
+  EXPECT_NEAR(paths[0].points[0].x(), -3.0, 0.1);
+  EXPECT_NEAR(paths[0].points[1].y(), 1.0, 0.1);
+  EXPECT_DOUBLE_EQ(paths[0].points[0].z(), 0.0);  // the ground: the lowest point of the strip
+  // Stored in the view state, so a save keeps them.
+  EXPECT_EQ(GroundPathsFromJson(bench.document().session().view.at("paneling").at("ground_paths")).size(), 1u);
+
+  QSignalSpy done(bench.panel, &PanelingPanel::VisibilityFinished);
+  ASSERT_TRUE(bench.panel->ComputeVisibilityThresholds());
+  ASSERT_TRUE(done.wait(60000) || !done.isEmpty());
+  const FieldValue field = bench.document().field(kKinkThresholdField);
+  ASSERT_TRUE(field.has_value());
+  const double low = bench.panel->visibility_min()->value(), high = bench.panel->visibility_max()->value();
+  EXPECT_GE(field->values.minCoeff(), low);
+  EXPECT_LE(field->values.maxCoeff(), high);
+  EXPECT_LT(field->values.minCoeff(), field->values.maxCoeff());  // near and far differ
+  // The same numbers as the engine's mapping computed directly.
+  VisibilityKinkSettings settings;
+  settings.min_deg = low;
+  settings.max_deg = high;
+  EXPECT_EQ(field->values, VisibilityKinkThresholds(mesh, paths, settings, 2));
+  EXPECT_EQ(bench.window.current_map(), QStringLiteral("field:kink_threshold_deg"));
+  ASSERT_NO_THROW(SaveScreenshot(view, QString::fromStdString(ShotPath("paneling_visibility.png"))));
+  bench.document().undo_stack()->undo();
+  EXPECT_FALSE(bench.document().field(kKinkThresholdField).has_value());
+}
+
+}  // namespace
+}  // namespace formwork_gui
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  // Settings of this run only: never the user's.
+  QTemporaryDir settings;
+  if (!settings.isValid()) return 1;
+  qputenv(formwork_gui::kSettingsDirVariable, settings.path().toLocal8Bit());
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  // QSignalSpy stores the stroke's vertex list.
+  qRegisterMetaType<std::vector<int>>("std::vector<int>");
+  return RUN_ALL_TESTS();
+}
