@@ -250,6 +250,8 @@ bool PanelingPanel::is_paneling() const {
 bool PanelingPanel::running() const { return runner_->running(); }
 
 void PanelingPanel::OnDocumentReset() {
+  ++document_generation_;
+  if (runner_->running()) runner_->Cancel();  // its result would belong to the old document
   last_run_.reset();
   geometry_ready_ = false;
   overlay_->ClearGeometry();
@@ -393,6 +395,7 @@ bool PanelingPanel::Run() {
   progress_->setRange(0, std::max(1, design.iterations + 2));
   progress_->setValue(0);
   step_->setText(tr("starting %1").arg(QString::fromStdString(formwork::PanelingModeName(mode))));
+  run_generation_ = document_generation_;
   runner_->Start(std::move(design), mode, threads_->value());
   return true;
 }
@@ -423,6 +426,11 @@ void PanelingPanel::OnProgress(const formwork::PanelingProgress& p) {
 
 void PanelingPanel::OnFinished(std::shared_ptr<const PanelingRun> run) {
   SetRunning(false);
+  if (run_generation_ != document_generation_) {
+    ShowMessage(tr("Paneling of the previous document dropped"), false);
+    Q_EMIT RunCancelled();
+    return;
+  }
   formwork::SessionResult result;
   try {
     result.report = formwork::PanelingReportJson(run->result, run->design);
@@ -520,7 +528,9 @@ bool PanelingPanel::ComputeVisibilityThresholds() {
   visibility_button_->setEnabled(false);
   step_->setText(tr("computing visibility from %1 paths...").arg(paths.size()));
   QPointer<PanelingPanel> self(this);
-  visibility_worker_ = std::thread([this, self, mesh = document_.mesh(), paths, settings, threads = threads_->value()] {
+  const int generation = document_generation_;
+  visibility_worker_ = std::thread([this, self, generation, mesh = document_.mesh(), paths, settings,
+                                    threads = threads_->value()] {
     Eigen::VectorXd values;
     QString error;
     try {
@@ -528,11 +538,11 @@ bool PanelingPanel::ComputeVisibilityThresholds() {
     } catch (const std::exception& e) {
       error = QString::fromStdString(e.what());
     }
-    QMetaObject::invokeMethod(this, [self, values, error] {
+    QMetaObject::invokeMethod(this, [self, generation, values, error] {
       if (!self) return;
       self->visibility_worker_.join();
       self->visibility_button_->setEnabled(true);
-      if (!error.isEmpty() || values.size() != self->document_.mesh().num_vertices()) {
+      if (!error.isEmpty() || generation != self->document_generation_) {
         self->ShowMessage(error.isEmpty() ? tr("visibility thresholds: the design changed meanwhile") : error, true);
         Q_EMIT self->RunFailed(error);
         return;

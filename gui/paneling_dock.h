@@ -114,6 +114,10 @@ class PanelingPanel : public QWidget {
   // (the report) does not hold. Export is possible while it is the result on screen.
   std::shared_ptr<const PanelingRun> last_run_;
   bool geometry_ready_ = false;
+  // Counts documents: a run or visibility computation started on one document must not land
+  // in the next one (the user opened another file meanwhile).
+  int document_generation_ = 0;
+  int run_generation_ = -1;
   std::thread visibility_worker_;
 
   QComboBox* mode_ = nullptr;

@@ -19,6 +19,7 @@
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QFileInfo>
+#include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
@@ -198,6 +199,25 @@ TEST(PanelingView, RunShowsPanelTypesMoldsSamplesAndUndoRemovesIt) {
   EXPECT_EQ(saved.result->report.at("panels"), report.at("panels"));
   EXPECT_EQ(saved.setup.at("mode"), "full");
   EXPECT_EQ(saved.fields.count(kSampleDivergenceField), 1u);
+  {
+    // Reopened, the saved session shows the same panels, histogram and sample maps; it cannot
+    // export (the session holds the report, not the panels' geometry).
+    MainWindow reopened(nullptr, /*use_settings=*/false);
+    reopened.ResizeViewTo(kShotSize, /*fixed=*/true);
+    reopened.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&reopened));
+    ASSERT_TRUE(reopened.OpenFile(session_path));
+    auto* panel = reopened.findChild<PanelingPanel*>();
+    ASSERT_NE(panel, nullptr);
+    ASSERT_TRUE(panel->overlay().showing_panels());
+    EXPECT_EQ(panel->overlay().panel_poly_data()->GetNumberOfPolys(), panels);
+    EXPECT_EQ(static_cast<int>(CellColours(panel->overlay().panel_poly_data()).size()), types_used);
+    EXPECT_EQ(panel->histogram()->bars().size(), bars.size());
+    panel->SetSampleMap(PanelingPanel::SampleMap::kDivergence);
+    EXPECT_TRUE(panel->overlay().showing_samples());
+    EXPECT_EQ(panel->mode_combo()->currentText(), "full");
+    EXPECT_THROW(panel->ExportTo(bench.folder.filePath("reopened_out"), false), formwork::Error);
+  }
 
   // Export: the engine's output folder.
   const QString out = bench.folder.filePath("out");
@@ -253,6 +273,26 @@ TEST(PanelingView, CancelRightAfterStartKeepsThePreviousResult) {
   bench.panel->mode_combo()->setCurrentIndex(1);
   ASSERT_TRUE(bench.RunAndWait());
   EXPECT_EQ(bench.report().at("mode"), "single-discrete");
+}
+
+TEST(PanelingView, ABrokenDesignIsOneLineAndNoRun) {
+  Bench bench;
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&bench.window));
+  ASSERT_TRUE(bench.window.OpenFile(QString::fromStdString(bench.design)));
+  // The design changes on disk after it was opened: the run reads it again and refuses it.
+  std::ofstream(bench.design) << R"({"reference": "strip_reference.obj", "layout": "strip_layout.obj",
+    "thresholds": {"kink_deg": 0}})";
+  QSignalSpy failed(bench.panel, &PanelingPanel::RunFailed);
+  EXPECT_FALSE(bench.panel->Run());
+  ASSERT_EQ(failed.size(), 1);
+  const QString message = failed.front().front().toString();
+  EXPECT_TRUE(message.contains("strip.json")) << message.toStdString();
+  EXPECT_TRUE(message.contains("thresholds.kink_deg")) << message.toStdString();
+  EXPECT_FALSE(message.contains('\n'));
+  EXPECT_EQ(bench.panel->step_label()->text(), message);
+  EXPECT_TRUE(bench.panel->run_button()->isEnabled());
+  EXPECT_FALSE(bench.document().session().result.has_value());
+  EXPECT_EQ(bench.document().undo_stack()->count(), 0);
 }
 
 TEST(PanelingView, KinkThresholdStrokeChangesOnlyTheVerticesUnderTheBrush) {
