@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -33,6 +34,25 @@ CurvatureTargets CurvaturesAt(const Mesh& mesh, double absolute_radius) {
 }
 
 }  // namespace
+
+std::vector<bool> FrozenCurvatures(const Mesh& mesh, const std::vector<int>& fixed, double absolute_radius) {
+  const int n = mesh.num_vertices();
+  std::vector<bool> frozen(static_cast<size_t>(n), false);
+  if (fixed.empty()) return frozen;
+  std::vector<bool> is_fixed(static_cast<size_t>(n), false);
+  for (int v : fixed) {
+    if (v >= 0 && v < n) is_fixed[static_cast<size_t>(v)] = true;
+  }
+  const std::vector<std::vector<int>> regions = CurvatureRegions(mesh, absolute_radius);
+  for (int v = 0; v < n; ++v) {
+    if (!is_fixed[static_cast<size_t>(v)]) continue;
+    const CurvatureStencil stencil = BuildCurvatureStencil(mesh, v, regions[static_cast<size_t>(v)]);
+    bool all = true;
+    for (int u : stencil.vertices) all = all && is_fixed[static_cast<size_t>(u)];
+    frozen[static_cast<size_t>(v)] = all;
+  }
+  return frozen;
+}
 
 double CurvatureScore(const Eigen::VectorXd& areas, const CurvatureTargets& targets,
                       const CurvatureTargets& original, const CurvatureTargets& achieved) {
@@ -100,9 +120,22 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
   result.num_fixed = static_cast<int>(spec.fixed.size());
   std::vector<CurvatureTargets> targets;
   std::vector<CurvatureTargets> originals;
+  std::vector<int> frozen_counts;
   for (const CurvatureLayer& layer : spec.layers) {
     originals.push_back(CurvaturesAt(mesh, AbsoluteRadius(mesh, layer.radius)));
     targets.push_back(ApplyCurvatureFilters(mesh, layer.filters, originals.back()));
+    // A target where nothing can move is not an edit but a constant term: on bunny00 with its
+    // base fixed, cross-scale targets on the base's interior made up a quarter of sigma's
+    // denominator and 99 % of what was left after the solve.
+    const std::vector<bool> frozen = FrozenCurvatures(mesh, spec.fixed, AbsoluteRadius(mesh, layer.radius));
+    int count = 0;
+    for (size_t v = 0; v < frozen.size(); ++v) {
+      if (!frozen[v]) continue;
+      targets.back().kappa1[static_cast<Eigen::Index>(v)] = originals.back().kappa1[static_cast<Eigen::Index>(v)];
+      targets.back().kappa2[static_cast<Eigen::Index>(v)] = originals.back().kappa2[static_cast<Eigen::Index>(v)];
+      ++count;
+    }
+    frozen_counts.push_back(count);
   }
   // A_vi of (3.23) are the original model's barycentric areas, as in E_pc (3.12).
   const Eigen::VectorXd areas = BarycentricVertexAreas(mesh);
@@ -156,6 +189,7 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
     CurvatureLayerOutcome o;
     o.radius = spec.layers[k].radius;
     o.weight = spec.layers[k].weight;
+    o.frozen = frozen_counts[k];
     o.original = originals[k];
     o.targets = targets[k];
     o.achieved = CurvaturesAt(result.mesh, AbsoluteRadius(mesh, o.radius));
@@ -199,6 +233,7 @@ nlohmann::json CurvatureProcessingResult::ToJson() const {
         {{"radius", o.radius},
          {"weight", o.weight},
          {"sigma", number(o.sigma)},
+         {"frozen", o.frozen},
          {"original", {{"kappa1", o.original1.ToJson()}, {"kappa2", o.original2.ToJson()}}},
          {"target", {{"kappa1", o.target1.ToJson()}, {"kappa2", o.target2.ToJson()}}},
          {"achieved", {{"kappa1", o.achieved1.ToJson()}, {"kappa2", o.achieved2.ToJson()}}},

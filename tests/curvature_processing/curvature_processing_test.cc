@@ -213,6 +213,52 @@ TEST(CurvatureProcessing, CylinderWithKappa1DoubledHalvesItsRadius) {
   EXPECT_NEAR(x.col(2).maxCoeff() - x.col(2).minCoeff(), 1.5, 0.01);
 }
 
+// A fixed vertex whose whole one-ring is fixed cannot change its barycentric curvature, so a
+// filter's target there is out of reach; it keeps its original curvature as target and counts
+// in neither sum of sigma. The rim of the fixed region (a free neighbour) keeps its target.
+TEST(CurvatureProcessing, FixedVerticesOutOfReachKeepTheirOriginalCurvatures) {
+  const Mesh sphere = MakeIcosphere(1.0, 3);
+  const std::vector<int> cap = SelectVerticesBelowPlane(sphere, Eigen::Vector3d(0, 0, -0.5), Eigen::Vector3d(0, 0, 1));
+  std::vector<bool> in_cap(static_cast<size_t>(sphere.num_vertices()), false);
+  for (int v : cap) in_cap[static_cast<size_t>(v)] = true;
+  // Independently of the stencil code: a cap vertex whose faces all have cap vertices only.
+  std::vector<bool> expected = in_cap;
+  const FaceIndices& faces = sphere.faces();
+  for (int f = 0; f < faces.rows(); ++f) {
+    const bool inside = in_cap[static_cast<size_t>(faces(f, 0))] && in_cap[static_cast<size_t>(faces(f, 1))] &&
+                        in_cap[static_cast<size_t>(faces(f, 2))];
+    if (!inside) {
+      for (int c = 0; c < 3; ++c) expected[static_cast<size_t>(faces(f, c))] = false;
+    }
+  }
+  const std::vector<bool> frozen = FrozenCurvatures(sphere, cap, 0.0);
+  EXPECT_EQ(frozen, expected);
+  const int num_frozen = static_cast<int>(std::count(frozen.begin(), frozen.end(), true));
+  EXPECT_GT(num_frozen, 0);
+  EXPECT_LT(num_frozen, static_cast<int>(cap.size()));  // the rim is not frozen
+  const std::vector<bool> none = FrozenCurvatures(sphere, {}, 0.0);
+  EXPECT_TRUE(std::none_of(none.begin(), none.end(), [](bool b) { return b; }));
+
+  const Row row{"sphere kappa1,2 -> 2 with a fixed cap", 1.0, {Constant(2.0, 2.0)}};
+  const CurvatureProcessingResult result = RunRow(sphere, cap, row);
+  const CurvatureLayerOutcome& layer = result.layers[0];
+  EXPECT_EQ(layer.frozen, num_frozen);
+  for (int v = 0; v < sphere.num_vertices(); ++v) {
+    if (frozen[static_cast<size_t>(v)]) {
+      EXPECT_EQ(layer.targets.kappa1[v], layer.original.kappa1[v]) << "vertex " << v;
+      EXPECT_EQ(layer.targets.kappa2[v], layer.original.kappa2[v]) << "vertex " << v;
+      EXPECT_NEAR(layer.achieved.kappa1[v], layer.original.kappa1[v], 1e-9) << "vertex " << v;
+    } else {
+      EXPECT_EQ(layer.targets.kappa1[v], 2.0) << "vertex " << v;
+    }
+  }
+  std::cout << "  " << num_frozen << " of " << cap.size() << " fixed vertices frozen\n";
+  EXPECT_EQ(result.ToJson()["layers"][0]["frozen"], num_frozen);
+  // The cap cannot follow the rest to radius 1/2, so the targets conflict along its rim:
+  // measured 0.476.
+  EXPECT_GT(result.sigma, 0.4);
+}
+
 TEST(CurvatureProcessing, ReinitializationRaisesSigma) {
   // 3.4: letting the metric evolve removes part of the conflict between targets and metric.
   const RevolutionModel model;
@@ -368,11 +414,13 @@ TEST(CurvatureProcessing, BunnyClampCrossScaleEnhance) {
   std::cout << "clamp interval [" << -bound << ", " << bound << "]\n";
   const std::vector<Expectation> rows = {
       {{"bunny clamp", 0.821, {clamp}}, 0.9 * 0.821},
-      // Measured 0.896 (0.754 with k_conf = 1).
+      // Measured 0.984; 0.896 while the base's unreachable targets were scored, 0.754 with
+      // k_conf = 1 as well (clamp: 0.987 and 0.902).
       {{"bunny cross-scale", 0.963, {cross}}, 0.9 * 0.963},
-      // Below 0.9 of the thesis on the decimated bunny (measured 0.420; 0.267 with k_conf = 1;
-      // the full bunny's numbers are in bench/curvature_bench.sh); the cause is not found yet.
-      {{"bunny enhance", 0.721, {enhance}}, 0.38},
+      // Below 0.9 of the thesis on the decimated bunny (measured 0.468; 0.420 with the base
+      // scored, 0.267 with k_conf = 1; the full bunny's numbers are in
+      // bench/curvature_bench.sh); the cause is not found yet.
+      {{"bunny enhance", 0.721, {enhance}}, 0.42},
   };
   for (const Expectation& e : rows) {
     const CurvatureProcessingResult result = RunRow(bunny, base, e.row);

@@ -45,6 +45,10 @@ struct CurvatureLayerOutcome {
   CurvatureTargets original, targets, achieved;  ///< at this layer's scale
   /// kappa1 and kappa2 statistics of each; error = |kappa-hat - kappa'| per vertex over both.
   CurvatureStatistics original1, original2, target1, target2, achieved1, achieved2, error;
+  /// Vertices whose curvature at this scale no solve can change (they and every vertex their
+  /// tensor depends on are fixed): their targets are their original curvatures, whatever the
+  /// filters asked, so they count in neither sum of sigma.
+  int frozen = 0;
 };
 
 struct CurvatureProcessingResult {
@@ -64,8 +68,9 @@ struct CurvatureProcessingResult {
   int num_vertices = 0, num_fixed = 0;
 
   /// The report of `formwork curvature --report`: sigma, iterations, seconds, solve_seconds,
-  /// solves, kept_solves, converged, termination, vertices, fixed, layers [{radius, weight, sigma, original,
-  /// target, achieved: {kappa1, kappa2: {min, max, mean, rms}}, error}], final_cost.
+  /// solves, kept_solves, converged, termination, vertices, fixed, layers [{radius, weight, sigma,
+  /// frozen, original, target, achieved: {kappa1, kappa2: {min, max, mean, rms}}, error}],
+  /// final_cost.
   nlohmann::json ToJson() const;
 };
 
@@ -75,7 +80,13 @@ struct CurvatureProcessingResult {
 DeformationSetup CurvatureDeformationSetup(const Mesh& mesh, const CurvatureProcessingSpec& spec,
                                            const std::vector<CurvatureTargets>& targets);
 
-/// Computes each layer's targets on `mesh`, reconstructs with up to `spec.reinitializations`
+/// Per vertex, whether its curvature at `absolute_radius` (mesh length units; 0 = barycentric)
+/// is out of reach of the solve: the vertex and all vertices its tensor (3.13) depends on
+/// (CurvatureStencil::vertices) are in `fixed` (sorted, unique). With no fixed vertex, none.
+std::vector<bool> FrozenCurvatures(const Mesh& mesh, const std::vector<int>& fixed, double absolute_radius);
+
+/// Computes each layer's targets on `mesh` (a frozen vertex, see FrozenCurvatures, keeps its
+/// original curvatures as targets), reconstructs with up to `spec.reinitializations`
 /// re-initialization rounds (3.4), stopping early when a round does not raise sigma, and scores. Energy blocks come from
 /// `registry` (energy.curvature, energy.conformal, energy.areal, energy.position). Throws
 /// formwork::Error if a block is missing or the spec has no layer.
