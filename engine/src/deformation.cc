@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "formwork/energy_problem.h"
+#include "formwork/face_energies.h"
 #include "formwork/error.h"
 #include "formwork/geometry.h"
 #include "planar_deformation.h"
@@ -76,22 +77,18 @@ struct ScalarConstraint {
   double target = 0;
 };
 
-}  // namespace
+// Where the position constraints put their vertices: targets of hard and soft positions
+// (other vertices: undeformed) and which vertices are hard.
+struct PositionTargets {
+  Positions targets;
+  std::vector<bool> hard;
+};
 
-DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup,
-                         const PluginRegistry& registry) {
-  if (reference_in.num_faces() == 0) throw Error("deform", "the mesh has no faces");
-  const int num_vertices = reference_in.num_vertices();
-  const Eigen::VectorXd* vertex_weights =
-      setup.weights.vertex_weights ? &*setup.weights.vertex_weights : nullptr;
-  if (vertex_weights != nullptr && vertex_weights->size() != num_vertices) {
-    throw Error("deform", fmt::format("{} per-vertex weights for {} vertices", vertex_weights->size(), num_vertices));
-  }
-
-  // Targets of position constraints and the set of hard-constrained vertices.
-  const Positions undeformed = reference_in.positions();
-  Positions position_targets = undeformed;
-  std::vector<bool> hard(num_vertices, false);
+PositionTargets ResolvePositionTargets(const Positions& undeformed, const DeformationSetup& setup) {
+  const int num_vertices = static_cast<int>(undeformed.rows());
+  PositionTargets out{undeformed, std::vector<bool>(num_vertices, false)};
+  Positions& position_targets = out.targets;
+  std::vector<bool>& hard = out.hard;
   // Who set each hard vertex, so two hard constraints asking for different places are refused
   // by name instead of one silently winning.
   std::vector<const std::string*> hard_owner(num_vertices, nullptr);
@@ -119,6 +116,141 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
       }
     }
   }
+  return out;
+}
+
+// Adds the terms of eq. 3.20 to `builder` (whose reference is `reference`, the original mesh
+// or a re-initialized one) and holds the hard vertices. Targets and initial values of scalar
+// constraints are measured on `reference_in`, the undeformed mesh, whatever the round.
+// `undeformed` and `positions` must outlive the builder (the position energies point to them).
+void AddDeformationTerms(EnergyProblem& builder, const Mesh& reference_in, const DeformationSetup& setup,
+                         const Positions& undeformed, const PositionTargets& positions,
+                         const PluginRegistry& registry, std::vector<ScalarConstraint>* scalars) {
+  const Positions& position_targets = positions.targets;
+  const DeformationWeights& w = setup.weights;
+  if (w.conformal > 0) {
+    ParameterValues p{{"weight", w.conformal}, {"form", w.conformal_form}};
+    builder.Add("energy.conformal", CreateBlock(registry, "energy.conformal", p, "weights.conformal"), {});
+  }
+  if (w.areal > 0) {
+    builder.Add("energy.areal", CreateBlock(registry, "energy.areal", {{"weight", w.areal}}, "weights.areal"), {});
+  }
+  if (w.curvature > 0) {
+    builder.Add("energy.curvature", CreateBlock(registry, "energy.curvature", {{"weight", w.curvature}}, "weights.curvature"), {});
+  }
+  if (w.position > 0) {
+    // Soft positions of all vertices towards the undeformed mesh, against rigid drift.
+    builder.Add("energy.position", CreateBlock(registry, "energy.position", {{"weight", w.position}}, "weights.position"),
+                {}, undeformed.data());
+  }
+
+  scalars->clear();
+  for (const DeformationConstraint& c : setup.constraints) {
+    if (c.type == "position") {
+      if (!c.soft) continue;
+      const double weight = c.weight ? *c.weight : (w.position > 0 ? w.position : 1.0);
+      EnergySelection selection;
+      selection.vertices = &c.vertices;
+      builder.Add(c.label, CreateBlock(registry, "energy.position", {{"weight", weight}}, c.label), selection,
+                  position_targets.data());
+      continue;
+    }
+    if (c.type == "curvature") {
+      // Curvature-domain processing (3.6): the targets kappa-hat are the manipulated property,
+      // so they stay as given in every round while the metric energies are re-initialized
+      // (3.4). Its outcome is the score sigma (3.23), which the caller computes.
+      ParameterValues parameters = WeightParameter(c.weight);
+      parameters["scale"] = c.scale;
+      EnergySelection selection;
+      selection.targets_per_element = &c.element_targets;
+      builder.Add(c.label, CreateBlock(registry, "energy.curvature", parameters, c.label), selection);
+      continue;
+    }
+    if (c.type == "energy" && !c.target && !c.factor) {
+      // A generic energy without a target: a term like the preservation energies, with
+      // nothing to report.
+      builder.Add(c.label, CreateBlock(registry, c.energy_id, c.parameters, c.label), GenericSelection(c));
+      continue;
+    }
+    ScalarConstraint s;
+    s.spec = &c;
+    s.block = CreateBlock(registry, BlockIdOf(c), ParametersOf(c), c.label);
+    if (c.type == "energy") {
+      s.selection = GenericSelection(c);
+    } else {
+      s.selection.path = &c.path;
+      s.selection.faces = &c.faces;
+      if (c.element_targets.size() > 0) s.selection.targets_per_element = &c.element_targets;
+    }
+    // Initial value and absolute target are measured on the undeformed mesh, once.
+    EnergyContext measure_context;
+    measure_context.reference = &reference_in;
+    Positions undeformed_copy = undeformed;
+    measure_context.positions = undeformed_copy.data();
+    measure_context.selection = s.selection;
+    const std::optional<double> initial = s.block->Measure(measure_context);
+    if (c.factor && !initial) {
+      throw Error(c.label, "this constraint type cannot measure its current value: give 'target'");
+    }
+    s.initial = initial.value_or(std::nan(""));
+    s.target = c.target ? *c.target : *c.factor * s.initial;
+    s.selection.target = s.target;
+    scalars->push_back(std::move(s));
+  }
+  for (ScalarConstraint& s : *scalars) {
+    // The builder owns a fresh block per round; `s.block` stays for measuring.
+    builder.Add(s.spec->label, CreateBlock(registry, BlockIdOf(*s.spec), ParametersOf(*s.spec), s.spec->label),
+                s.selection);
+  }
+  const int num_vertices = static_cast<int>(positions.hard.size());
+  for (int v = 0; v < num_vertices; ++v) {
+    if (positions.hard[v]) builder.SetConstant(v);
+  }
+}
+
+const Eigen::VectorXd* VertexWeightsOf(const Mesh& reference, const DeformationSetup& setup) {
+  const Eigen::VectorXd* vertex_weights =
+      setup.weights.vertex_weights ? &*setup.weights.vertex_weights : nullptr;
+  if (vertex_weights != nullptr && vertex_weights->size() != reference.num_vertices()) {
+    throw Error("deform", fmt::format("{} per-vertex weights for {} vertices", vertex_weights->size(),
+                                      reference.num_vertices()));
+  }
+  return vertex_weights;
+}
+
+// Checks a `#V x 3` position array given with the setup or to DeformationFaceEnergies.
+void CheckPositions(const Positions& positions, const Mesh& reference, const char* what) {
+  if (positions.rows() != reference.num_vertices()) {
+    throw Error("deform", fmt::format("{}: {} positions for {} vertices", what, positions.rows(),
+                                      reference.num_vertices()));
+  }
+  for (Eigen::Index v = 0; v < positions.rows(); ++v) {
+    if (!positions.row(v).allFinite()) {
+      throw Error("deform", fmt::format("{}: vertex {} is not finite", what, v));
+    }
+  }
+}
+
+}  // namespace
+
+DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup,
+                         const PluginRegistry& registry) {
+  if (reference_in.num_faces() == 0) throw Error("deform", "the mesh has no faces");
+  const int num_vertices = reference_in.num_vertices();
+  const Eigen::VectorXd* vertex_weights = VertexWeightsOf(reference_in, setup);
+
+  // Targets of position constraints and the set of hard-constrained vertices.
+  const Positions undeformed = reference_in.positions();
+  const PositionTargets positions = ResolvePositionTargets(undeformed, setup);
+  const Positions& position_targets = positions.targets;
+  const std::vector<bool>& hard = positions.hard;
+  if (setup.initial_positions) {
+    CheckPositions(*setup.initial_positions, reference_in, "initial_positions");
+    if (setup.planar && (setup.initial_positions->col(2).array() != undeformed.col(2).array()).any()) {
+      throw Error("deform", "initial_positions: a planar deformation must start in the mesh's plane "
+                            "(z as in the mesh)");
+    }
+  }
 
   DeformationResult result;
   // Inputs that are not errors but that a user would want to hear about.
@@ -141,7 +273,9 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
     }
   }
   Mesh reference = reference_in;  // re-initialization (3.4) replaces its geometry
-  Positions x = undeformed;
+  // Gauss-Newton starts from the given positions (a previous result, for live re-solves) or
+  // from the reference; the energies measure against the reference either way.
+  Positions x = setup.initial_positions ? *setup.initial_positions : undeformed;
   std::vector<ScalarConstraint> scalars;
   const int rounds = 1 + setup.reinitializations;
   for (int round = 0; round < rounds; ++round) {
@@ -150,84 +284,7 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
       if (hard[v]) x.row(v) = position_targets.row(v);
     }
     EnergyProblem builder(reference, x.data(), vertex_weights, setup.solver.num_threads);
-    const DeformationWeights& w = setup.weights;
-    if (w.conformal > 0) {
-      ParameterValues p{{"weight", w.conformal}, {"form", w.conformal_form}};
-      builder.Add("energy.conformal", CreateBlock(registry, "energy.conformal", p, "weights.conformal"), {});
-    }
-    if (w.areal > 0) {
-      builder.Add("energy.areal", CreateBlock(registry, "energy.areal", {{"weight", w.areal}}, "weights.areal"), {});
-    }
-    if (w.curvature > 0) {
-      builder.Add("energy.curvature", CreateBlock(registry, "energy.curvature", {{"weight", w.curvature}}, "weights.curvature"), {});
-    }
-    if (w.position > 0) {
-      // Soft positions of all vertices towards the undeformed mesh, against rigid drift.
-      builder.Add("energy.position", CreateBlock(registry, "energy.position", {{"weight", w.position}}, "weights.position"),
-                  {}, undeformed.data());
-    }
-
-    scalars.clear();
-    for (const DeformationConstraint& c : setup.constraints) {
-      if (c.type == "position") {
-        if (!c.soft) continue;
-        const double weight = c.weight ? *c.weight : (w.position > 0 ? w.position : 1.0);
-        EnergySelection selection;
-        selection.vertices = &c.vertices;
-        builder.Add(c.label, CreateBlock(registry, "energy.position", {{"weight", weight}}, c.label), selection,
-                    position_targets.data());
-        continue;
-      }
-      if (c.type == "curvature") {
-        // Curvature-domain processing (3.6): the targets kappa-hat are the manipulated property,
-        // so they stay as given in every round while the metric energies are re-initialized
-        // (3.4). Its outcome is the score sigma (3.23), which the caller computes.
-        ParameterValues parameters = WeightParameter(c.weight);
-        parameters["scale"] = c.scale;
-        EnergySelection selection;
-        selection.targets_per_element = &c.element_targets;
-        builder.Add(c.label, CreateBlock(registry, "energy.curvature", parameters, c.label), selection);
-        continue;
-      }
-      if (c.type == "energy" && !c.target && !c.factor) {
-        // A generic energy without a target: a term like the preservation energies, with
-        // nothing to report.
-        builder.Add(c.label, CreateBlock(registry, c.energy_id, c.parameters, c.label), GenericSelection(c));
-        continue;
-      }
-      ScalarConstraint s;
-      s.spec = &c;
-      s.block = CreateBlock(registry, BlockIdOf(c), ParametersOf(c), c.label);
-      if (c.type == "energy") {
-        s.selection = GenericSelection(c);
-      } else {
-        s.selection.path = &c.path;
-        s.selection.faces = &c.faces;
-        if (c.element_targets.size() > 0) s.selection.targets_per_element = &c.element_targets;
-      }
-      // Initial value and absolute target are measured on the undeformed mesh, once.
-      EnergyContext measure_context;
-      measure_context.reference = &reference_in;
-      Positions undeformed_copy = undeformed;
-      measure_context.positions = undeformed_copy.data();
-      measure_context.selection = s.selection;
-      const std::optional<double> initial = s.block->Measure(measure_context);
-      if (c.factor && !initial) {
-        throw Error(c.label, "this constraint type cannot measure its current value: give 'target'");
-      }
-      s.initial = initial.value_or(std::nan(""));
-      s.target = c.target ? *c.target : *c.factor * s.initial;
-      s.selection.target = s.target;
-      scalars.push_back(std::move(s));
-    }
-    for (ScalarConstraint& s : scalars) {
-      // The builder owns a fresh block per round; `s.block` stays for measuring.
-      builder.Add(s.spec->label, CreateBlock(registry, BlockIdOf(*s.spec), ParametersOf(*s.spec), s.spec->label),
-                  s.selection);
-    }
-    for (int v = 0; v < num_vertices; ++v) {
-      if (hard[v]) builder.SetConstant(v);
-    }
+    AddDeformationTerms(builder, reference_in, setup, undeformed, positions, registry, &scalars);
     if (setup.planar) ConstrainToPlane(reference, x.data(), builder.problem());
     result.summary = Solve(builder.problem(), setup.solver, builder.Groups());
     result.total_iterations += result.summary.iterations;
@@ -272,6 +329,20 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
     result.constraints.push_back(outcome);
   }
   return result;
+}
+
+FaceEnergies DeformationFaceEnergies(const Mesh& reference, const DeformationSetup& setup,
+                                     const Positions& positions, const PluginRegistry& registry) {
+  if (reference.num_faces() == 0) throw Error("deform", "the mesh has no faces");
+  CheckPositions(positions, reference, "face energies");
+  const Eigen::VectorXd* vertex_weights = VertexWeightsOf(reference, setup);
+  const Positions undeformed = reference.positions();
+  const PositionTargets targets = ResolvePositionTargets(undeformed, setup);
+  Positions x = positions;
+  EnergyProblem builder(reference, x.data(), vertex_weights, setup.solver.num_threads);
+  std::vector<ScalarConstraint> scalars;
+  AddDeformationTerms(builder, reference, setup, undeformed, targets, registry, &scalars);
+  return EvaluateFaceEnergies(builder, reference, x.data());
 }
 
 nlohmann::json DeformationResult::ToJson() const {

@@ -68,6 +68,26 @@ void CheckRange(const std::string& owner, const ParameterSpec& spec, double valu
   }
 }
 
+// "incircle, cotangent or angle" for messages.
+std::string ChoiceList(const std::vector<std::string>& choices) {
+  std::string text;
+  for (size_t i = 0; i < choices.size(); ++i) {
+    if (i > 0) text += i + 1 == choices.size() ? " or " : ", ";
+    text += "\"" + choices[i] + "\"";
+  }
+  return text;
+}
+
+void CheckChoice(const std::string& owner, const ParameterSpec& spec, const std::string& value,
+                 bool is_default) {
+  if (spec.choices.empty()) return;
+  for (const std::string& choice : spec.choices) {
+    if (choice == value) return;
+  }
+  throw Error(owner, "parameter '" + spec.name + "' = \"" + value + "\" is not one of the choices " +
+                         ChoiceList(spec.choices) + (is_default ? " (declared default)" : ""));
+}
+
 const ParameterValue& Find(const ParameterValues& values, const std::string& name,
                            ParameterType type) {
   auto it = values.find(name);
@@ -123,7 +143,13 @@ ParameterValues ResolveParameters(const std::string& owner, const std::vector<Pa
                              ParameterTypeName(TypeOf(value)) + " " + ParameterValueToString(value) +
                              (is_default ? " (declared default)" : ""));
     }
-    if (spec.type == ParameterType::kDouble) {
+    if (!spec.choices.empty() && spec.type != ParameterType::kString) {
+      throw Error(owner, std::string("parameter '") + spec.name + "' declares choices but is " +
+                             ParameterTypeName(spec.type) + "; only string parameters take choices");
+    }
+    if (spec.type == ParameterType::kString) {
+      CheckChoice(owner, spec, std::get<std::string>(value), it == given.end());
+    } else if (spec.type == ParameterType::kDouble) {
       CheckRange(owner, spec, std::get<double>(value), value);
     } else if (spec.type == ParameterType::kInt) {
       CheckRange(owner, spec, static_cast<double>(std::get<std::int64_t>(value)), value);

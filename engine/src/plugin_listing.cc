@@ -36,6 +36,7 @@ nlohmann::json ParametersToJson(const std::vector<ParameterSpec>& parameters) {
                            {"tooltip", p.tooltip}};
     item["minimum"] = p.minimum ? nlohmann::json(*p.minimum) : nlohmann::json(nullptr);
     item["maximum"] = p.maximum ? nlohmann::json(*p.maximum) : nlohmann::json(nullptr);
+    item["choices"] = p.choices;  // [] for a free string and for other types
     list.push_back(item);
   }
   return list;

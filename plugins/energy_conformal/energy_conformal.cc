@@ -108,6 +108,7 @@ void Register(PluginRegistrar& registrar) {
   form.unit = "";
   form.tooltip =
       "incircle (eq. 3.21, fast), cotangent (eq. 3.9, same energy) or angle (eq. 3.11).";
+  form.choices = {"incircle", "cotangent", "angle"};
   descriptor.parameters.push_back(form);
   ParameterSpec weight;
   weight.name = "weight";

@@ -522,6 +522,7 @@ void Register(PluginRegistrar& registrar) {
   umbilic.unit = "";
   umbilic.tooltip = "Derivative at umbilic points (A.1.2 case 3): \"tangent_average\" averages the "
                     "two tangent eigenvalue derivatives, \"mean_curvature\" uses dH (eq. A.6).";
+  umbilic.choices = {"tangent_average", "mean_curvature"};
   descriptor.parameters.push_back(umbilic);
   descriptor.create = [](const ParameterValues& values) -> std::unique_ptr<EnergyBlock> {
     const std::string& mode = GetString(values, "umbilic_derivative");

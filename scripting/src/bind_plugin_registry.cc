@@ -60,7 +60,8 @@ Each item is a dict:
     module: name of the plugin module that registered it
     parameters: list of dicts {name, type ("bool", "int", "double" or "string"), default
         (of that type), minimum, maximum (float, or None if unbounded), unit ("" if
-        dimensionless), tooltip}
+        dimensionless), tooltip, choices (the allowed strings of a string parameter that
+        takes one of a fixed set; [] otherwise)}
 )doc";
 
 }  // namespace

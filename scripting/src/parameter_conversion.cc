@@ -76,6 +76,7 @@ std::string DeclaredItemDoc(const std::string& label, const std::string& id, con
     if (p.minimum) doc += fmt::format(", >= {}", *p.minimum);
     if (p.maximum) doc += fmt::format(", <= {}", *p.maximum);
     if (!p.unit.empty()) doc += ", " + p.unit;
+    for (size_t i = 0; i < p.choices.size(); ++i) doc += (i == 0 ? ", one of " : " ") + p.choices[i];
     doc += "): " + p.tooltip + "\n";
   }
   return doc;

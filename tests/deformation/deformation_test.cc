@@ -3,6 +3,8 @@
 // constraints hold exactly, the energy decreases, nothing is NaN, progress can cancel.
 #include "formwork/deformation.h"
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -261,6 +263,159 @@ TEST(Deformation, GenericEnergyEntryNamesAMissingBlockAndABadParameter) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("energy.areal"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("wieght"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace formwork
+
+namespace formwork {
+namespace {
+
+// A plane grid held on its left edge with its right edge lifted by `lift`: bending it takes
+// Gauss-Newton a good number of steps from the flat grid.
+DeformationSetup LiftedGridSetup(const Mesh& grid, double lift) {
+  DeformationSetup setup;
+  setup.fixed = SelectVerticesInBox(grid, Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(0.01, 2, 1));
+  DeformationConstraint handle;
+  handle.type = "position";
+  handle.label = "handle";
+  handle.vertices = SelectVerticesInBox(grid, Eigen::Vector3d(0.99, -1, -1), Eigen::Vector3d(2, 2, 1));
+  handle.translate = Eigen::Vector3d(0, 0, lift);
+  setup.constraints.push_back(handle);
+  DeformationConstraint length;
+  length.type = "area";
+  length.label = "patch";
+  for (int f = 0; f < grid.num_faces(); ++f) length.faces.push_back(f);
+  length.factor = 0.9;
+  setup.constraints.push_back(length);
+  setup.solver.max_iterations = 200;
+  return setup;
+}
+
+// The live re-solves of the GUI start from the last result: from a converged result, the same
+// setup must stop at once (the first step changes F by less than eps_F) at the same shape.
+TEST(Deformation, StartingFromAConvergedResultStaysThere) {
+  const Mesh grid = MakePlaneGrid(1.0, 1.0, 12, 12);
+  DeformationSetup setup = LiftedGridSetup(grid, 0.6);
+  const DeformationResult first = Deform(grid, setup, Plugins());
+  ASSERT_TRUE(first.summary.converged) << first.summary.termination;
+  ASSERT_GT(first.summary.iterations, 3);
+  setup.initial_positions = first.positions;
+  const DeformationResult again = Deform(grid, setup, Plugins());
+  std::cout << "from the reference: " << first.summary.iterations << " iterations; from the result: "
+            << again.summary.iterations << " (" << again.summary.termination << "), largest move "
+            << (again.positions - first.positions).cwiseAbs().maxCoeff() << "\n";
+  EXPECT_TRUE(again.summary.converged) << again.summary.termination;
+  EXPECT_LE(again.summary.iterations, 1);
+  // The start is the result, so the initial cost is the first solve's final cost.
+  EXPECT_NEAR(again.summary.initial_cost, first.summary.final_cost, 1e-12 * first.summary.final_cost);
+  EXPECT_LE(again.summary.final_cost, first.summary.final_cost);
+  EXPECT_LT((again.positions - first.positions).cwiseAbs().maxCoeff(), 1e-3);
+  // Targets stay relative to the reference, not to the start.
+  ASSERT_EQ(again.constraints.size(), first.constraints.size());
+  for (size_t i = 0; i < first.constraints.size(); ++i) {
+    EXPECT_EQ(again.constraints[i].initial, first.constraints[i].initial) << first.constraints[i].label;
+    EXPECT_EQ(again.constraints[i].target, first.constraints[i].target) << first.constraints[i].label;
+    EXPECT_NEAR(again.constraints[i].achieved, first.constraints[i].achieved, 1e-4) << first.constraints[i].label;
+  }
+}
+
+// A handle drag: from the result at lift 0.6, lift 0.65 is reached in fewer iterations than
+// from the reference, to the same target and energy.
+TEST(Deformation, StartingFromANearbyResultReachesTheNewTarget) {
+  const Mesh grid = MakePlaneGrid(1.0, 1.0, 12, 12);
+  const DeformationResult previous = Deform(grid, LiftedGridSetup(grid, 0.6), Plugins());
+  DeformationSetup setup = LiftedGridSetup(grid, 0.65);
+  const DeformationResult cold = Deform(grid, setup, Plugins());
+  setup.initial_positions = previous.positions;
+  const DeformationResult warm = Deform(grid, setup, Plugins());
+  std::cout << "lift 0.6 -> 0.65: " << cold.summary.iterations << " iterations from the reference, "
+            << warm.summary.iterations << " from the 0.6 result\n";
+  EXPECT_TRUE(warm.summary.converged) << warm.summary.termination;
+  EXPECT_LT(warm.summary.iterations, cold.summary.iterations);
+  ASSERT_EQ(warm.constraints.size(), 2u);
+  // The handle sits exactly at its new target (hard vertices are placed before the solve).
+  EXPECT_EQ(warm.constraints[1].relative_error, 0.0);
+  EXPECT_EQ(warm.constraints[0].target, cold.constraints[0].target);
+  EXPECT_NEAR(warm.constraints[0].achieved, cold.constraints[0].achieved, 1e-3 * cold.constraints[0].target);
+  EXPECT_NEAR(warm.summary.final_cost, cold.summary.final_cost, 1e-3 * cold.summary.final_cost);
+}
+
+TEST(Deformation, RefusesBadInitialPositionsInOneLine) {
+  const Mesh sphere = MakeIcosphere(1.0, 1);
+  DeformationSetup setup;
+  setup.initial_positions = Positions::Zero(3, 3);
+  try {
+    Deform(sphere, setup, Plugins());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "deform: initial_positions: 3 positions for 42 vertices");
+  }
+  Positions bad = sphere.positions();
+  bad(5, 1) = std::nan("");
+  setup.initial_positions = bad;
+  try {
+    Deform(sphere, setup, Plugins());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "deform: initial_positions: vertex 5 is not finite");
+  }
+}
+
+// Energy per face: the per-face values of the solve's terms add up to the report's energies.
+TEST(Deformation, FaceEnergiesSumToTheReportedEnergies) {
+  const Mesh sphere = MakeIcosphere(1.0, 3);
+  DeformationSetup setup = EquatorSetup(0.75, SolverOptions::Minimizer::kGaussNewton);
+  setup.constraints[0].path = PlaneSection(sphere, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  const DeformationResult result = Deform(sphere, setup, Plugins());
+  const FaceEnergies energies = DeformationFaceEnergies(sphere, setup, result.positions, Plugins());
+  ASSERT_EQ(energies.values.rows(), sphere.num_faces());
+  ASSERT_EQ(energies.values.cols(), static_cast<Eigen::Index>(energies.terms.size()));
+  EXPECT_TRUE(energies.values.allFinite());
+  EXPECT_GE(energies.values.minCoeff(), 0.0);
+  const double total = energies.Total().sum();
+  std::cout << "sum of per-face energies " << total << ", report's final cost " << result.summary.final_cost << "\n";
+  EXPECT_NEAR(total, result.summary.final_cost, 1e-9 * result.summary.final_cost);
+  const auto& reported = result.summary.iterations_report.back().block_energies;
+  ASSERT_EQ(reported.size(), energies.terms.size());
+  for (size_t t = 0; t < reported.size(); ++t) {
+    EXPECT_EQ(energies.terms[t], reported[t].first);
+    EXPECT_NEAR(energies.values.col(static_cast<Eigen::Index>(t)).sum(), reported[t].second,
+                1e-9 * std::max(1.0, reported[t].second))
+        << reported[t].first;
+  }
+  // The length constraint's energy sits on faces along the equator only.
+  const auto length_column = std::find(energies.terms.begin(), energies.terms.end(), "equator") - energies.terms.begin();
+  ASSERT_LT(length_column, static_cast<std::ptrdiff_t>(energies.terms.size()));
+  const FaceIndices faces = sphere.faces();
+  const Positions rest = sphere.positions();
+  for (int f = 0; f < sphere.num_faces(); ++f) {
+    if (energies.values(f, length_column) == 0.0) continue;
+    double lowest = 1.0;
+    for (int k = 0; k < 3; ++k) lowest = std::min(lowest, std::abs(rest(faces(f, k), 2)));
+    EXPECT_LT(lowest, 0.25) << "face " << f << " is far from the equator";
+  }
+}
+
+// On the undeformed mesh the incircle conformal energy is 2 k A_f / A_M on each face
+// (energy.conformal's description), so its face values follow the face areas exactly.
+TEST(Deformation, FaceEnergiesOfTheRestShapeFollowTheFaceAreas) {
+  const Mesh sphere = MakeIcosphere(1.0, 2);
+  DeformationSetup setup;
+  setup.weights.areal = 0.0;
+  const FaceEnergies energies = DeformationFaceEnergies(sphere, setup, sphere.positions(), Plugins());
+  ASSERT_EQ(energies.terms, std::vector<std::string>{"energy.conformal"});
+  const Eigen::VectorXd areas = FaceAreas(sphere);
+  const double total_area = areas.sum();
+  for (int f = 0; f < sphere.num_faces(); ++f) {
+    EXPECT_NEAR(energies.values(f, 0), 2.0 * areas[f] / total_area, 1e-12) << "face " << f;
+  }
+  try {
+    DeformationFaceEnergies(sphere, setup, Positions::Zero(2, 3), Plugins());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "deform: face energies: 2 positions for 162 vertices");
   }
 }
 

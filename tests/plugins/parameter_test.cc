@@ -110,6 +110,52 @@ TEST(ResolveParameters, IntIsConvertedToDouble) {
   EXPECT_NE(ErrorOf([] { ResolveParameters("o", Specs(), {{"weight", std::int64_t{-1}}}); }), "");
 }
 
+// A string parameter with a fixed set of words, as energy.conformal's "form".
+ParameterSpec FormSpec() {
+  ParameterSpec form;
+  form.name = "form";
+  form.type = ParameterType::kString;
+  form.default_value = std::string("incircle");
+  form.choices = {"incircle", "cotangent", "angle"};
+  return form;
+}
+
+TEST(ResolveParameters, ChoicesAcceptEachDeclaredWord) {
+  for (const std::string& word : FormSpec().choices) {
+    const ParameterValues values = ResolveParameters("energy.conformal", {FormSpec()}, {{"form", word}});
+    EXPECT_EQ(GetString(values, "form"), word);
+  }
+  EXPECT_EQ(GetString(ResolveParameters("energy.conformal", {FormSpec()}, {}), "form"), "incircle");
+}
+
+TEST(ResolveParameters, ChoicesRefuseOtherWordsInOneLine) {
+  const std::string message = ErrorOf(
+      [] { ResolveParameters("energy.conformal", {FormSpec()}, {{"form", std::string("Incircle")}}); });
+  EXPECT_EQ(message,
+            "energy.conformal: parameter 'form' = \"Incircle\" is not one of the choices "
+            "\"incircle\", \"cotangent\" or \"angle\"");
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+  // A free string parameter still takes any word.
+  EXPECT_EQ(GetString(ResolveParameters("owner", Specs(), {{"mode", std::string("Incircle")}}), "mode"),
+            "Incircle");
+}
+
+TEST(ResolveParameters, ChoicesCatchAPluginsBadDeclaration) {
+  ParameterSpec form = FormSpec();
+  form.default_value = std::string("harmonic");
+  EXPECT_EQ(ErrorOf([&] { ResolveParameters("energy.mine", {form}, {}); }),
+            "energy.mine: parameter 'form' = \"harmonic\" is not one of the choices \"incircle\", "
+            "\"cotangent\" or \"angle\" (declared default)");
+  ParameterSpec count;
+  count.name = "count";
+  count.type = ParameterType::kInt;
+  count.default_value = std::int64_t{1};
+  count.choices = {"1", "2"};
+  EXPECT_EQ(ErrorOf([&] { ResolveParameters("energy.mine", {count}, {}); }),
+            "energy.mine: parameter 'count' declares choices but is int; only string parameters take "
+            "choices");
+}
+
 TEST(ParameterValues, TypedAccessChecksNameAndType) {
   const ParameterValues values = ResolveParameters("energy.test", Specs(), {});
   EXPECT_NE(ErrorOf([&] { GetDouble(values, "missing"); }).find("missing"), std::string::npos);

@@ -7,7 +7,7 @@ import pytest
 import formwork
 
 DESCRIPTOR_KEYS = {"id", "label", "description", "module", "parameters"}
-PARAMETER_KEYS = {"name", "type", "default", "minimum", "maximum", "unit", "tooltip"}
+PARAMETER_KEYS = {"name", "type", "default", "minimum", "maximum", "unit", "tooltip", "choices"}
 PYTHON_TYPES = {"bool": bool, "int": int, "double": float, "string": str}
 
 
@@ -55,6 +55,10 @@ def test_descriptors_are_complete(listing):
             assert isinstance(parameter["unit"], str) and parameter["tooltip"]
             for bound in ("minimum", "maximum"):
                 assert parameter[bound] is None or isinstance(parameter[bound], float)
+            assert isinstance(parameter["choices"], list)
+            if parameter["choices"]:
+                assert parameter["type"] == "string"
+                assert parameter["default"] in parameter["choices"]
             if parameter["type"] in ("int", "double"):
                 if parameter["minimum"] is not None:
                     assert parameter["default"] >= parameter["minimum"]

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formwork/deformation_setup.h"
+#include "formwork/face_energies.h"
 #include "formwork/mesh.h"
 #include "formwork/plugin_registry.h"
 #include "formwork/solver.h"
@@ -50,8 +51,19 @@ struct DeformationResult {
 /// (energy.conformal, energy.areal, energy.curvature, energy.position, energy.length,
 /// energy.area, energy.normal_curvature, energy.path_curvature, energy.triangle_metric); a
 /// missing block throws formwork::Error naming it. `setup.solver.callback` receives progress
-/// and may cancel.
+/// and may cancel. `setup.initial_positions`, if set, is where the solve starts (see there).
 DeformationResult Deform(const Mesh& reference, const DeformationSetup& setup,
                          const PluginRegistry& registry);
+
+/// The energy of each term Deform minimizes for `setup` (the preservation energies, then the
+/// constraints, named as in IterationReport::block_energies) on each face of `reference`, at
+/// `positions` (`#V x 3`, usually DeformationResult::positions); see EvaluateFaceEnergies for
+/// how residuals are assigned to faces. The terms are built on `reference` itself, so with
+/// setup.reinitializations = 0 the values sum to the report's final_cost (and each column to
+/// the last iteration's block energy); after re-initializations they measure the result
+/// against the original mesh instead of the last round's. Throws formwork::Error for positions
+/// of the wrong size or not finite, and whatever Deform throws for the setup.
+FaceEnergies DeformationFaceEnergies(const Mesh& reference, const DeformationSetup& setup,
+                                     const Positions& positions, const PluginRegistry& registry);
 
 }  // namespace formwork

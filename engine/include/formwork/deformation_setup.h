@@ -80,6 +80,14 @@ struct DeformationSetup {
     options.function_tolerance = 1e-7;
     return options;
   }();
+  /// Where the minimizer starts: `#V x 3` positions (finite), e.g. the previous result when a
+  /// slider or a dragged handle changes a target a little (a live re-solve then takes a few
+  /// iterations instead of the whole way from the reference). Unset: the reference's positions.
+  /// Only the start changes: the energies still measure against the reference, targets given
+  /// as factors are still factors of the reference's values, and hard-constrained vertices are
+  /// put at their targets first. Deform throws formwork::Error for a wrong size, a non-finite
+  /// value, or (planar) a z that differs from the mesh's.
+  std::optional<Positions> initial_positions;
   /// Iterative re-initialization (3.4): after a solve, the result becomes the reference of the
   /// preservation energies and the solve is repeated, this many extra times.
   int reinitializations = 0;

@@ -13,7 +13,8 @@
 #include "formwork/version.h"
 
 /// Bumped whenever a type a plugin sees (descriptors, EnergyBlock, PanelType, Mesh) changes.
-#define FORMWORK_PLUGIN_ABI_VERSION 2u
+/// 3: ParameterSpec::choices.
+#define FORMWORK_PLUGIN_ABI_VERSION 3u
 /// Name of the exported entry symbol.
 #define FORMWORK_PLUGIN_ENTRY_SYMBOL "formwork_plugin_entry"
 
