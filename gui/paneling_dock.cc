@@ -23,6 +23,7 @@
 #include <QPushButton>
 #include <QSpinBox>
 #include <QStatusBar>
+#include <QTimer>
 #include <QUndoStack>
 #include <QVBoxLayout>
 
@@ -284,7 +285,11 @@ void PanelingPanel::OnDocumentReset() {
                            view[kViewKey].contains("ground_paths")
                        ? GroundPathsFromJson(view[kViewKey]["ground_paths"])
                        : std::vector<formwork::GroundPath>{});
-  RefreshResult();
+  // After the main window has shown the new mesh (its own handler of this signal runs later
+  // and makes the surface visible again): a reopened session's panels go on top of that.
+  QTimer::singleShot(0, this, [this, generation = document_generation_] {
+    if (generation == document_generation_) RefreshResult();
+  });
 }
 
 bool PanelingPanel::EnsureGeometry() {

@@ -209,7 +209,8 @@ TEST(PanelingView, RunShowsPanelTypesMoldsSamplesAndUndoRemovesIt) {
     ASSERT_TRUE(reopened.OpenFile(session_path));
     auto* panel = reopened.findChild<PanelingPanel*>();
     ASSERT_NE(panel, nullptr);
-    ASSERT_TRUE(panel->overlay().showing_panels());
+    QTRY_VERIFY(panel->overlay().showing_panels());
+    EXPECT_FALSE(reopened.view()->actor()->GetVisibility());
     EXPECT_EQ(panel->overlay().panel_poly_data()->GetNumberOfPolys(), panels);
     EXPECT_EQ(static_cast<int>(CellColours(panel->overlay().panel_poly_data()).size()), types_used);
     EXPECT_EQ(panel->histogram()->bars().size(), bars.size());
