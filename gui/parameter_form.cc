@@ -4,12 +4,14 @@
 // every decimal Qt allows and shows the shortest text that reads back as the same double.
 #include "parameter_form.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <utility>
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
@@ -157,6 +159,14 @@ void ParameterForm::BuildRows() {
         break;
       }
       case ParameterType::kString: {
+        if (!spec.choices.empty()) {
+          // A fixed set of words: a menu, so a user cannot type one the plugin refuses.
+          auto* combo = new QComboBox(this);
+          for (const std::string& choice : spec.choices) combo->addItem(QString::fromStdString(choice));
+          connect(combo, QOverload<int>::of(&QComboBox::currentIndexChanged), this, &ParameterForm::ValuesEdited);
+          control = combo;
+          break;
+        }
         auto* edit = new QLineEdit(this);
         connect(edit, &QLineEdit::textChanged, this, &ParameterForm::ValuesEdited);
         control = edit;
@@ -212,7 +222,13 @@ void ParameterForm::SetControl(const ParameterSpec& spec, const ParameterValue& 
     }
     case ParameterType::kString: {
       const std::string* s = As<std::string>(value);
-      static_cast<QLineEdit*>(widget)->setText(s != nullptr ? QString::fromStdString(*s) : QString());
+      const QString text = s != nullptr ? QString::fromStdString(*s) : QString();
+      if (auto* combo = qobject_cast<QComboBox*>(widget)) {
+        // A default that is not a choice (a plugin bug) selects the first; Validate() reports it.
+        combo->setCurrentIndex(std::max(0, combo->findText(text, Qt::MatchFixedString | Qt::MatchCaseSensitive)));
+      } else {
+        static_cast<QLineEdit*>(widget)->setText(text);
+      }
       break;
     }
   }
@@ -244,6 +260,14 @@ void ParameterForm::SetValues(const ParameterValues& values) {
       throw formwork::Error(owner_, "parameter '" + name + "' expects " +
                                         formwork::ParameterTypeName(spec->type) + ", got " +
                                         formwork::ParameterValueToString(value));
+    }
+    if (spec->type == ParameterType::kString && !spec->choices.empty()) {
+      // The combo box cannot hold another word; refuse it rather than show a different one.
+      const std::string& word = std::get<std::string>(value);
+      if (std::find(spec->choices.begin(), spec->choices.end(), word) == spec->choices.end()) {
+        throw formwork::Error(owner_, "parameter '" + name + "' = \"" + word +
+                                          "\" is not one of the control's choices");
+      }
     }
     double number = 0.0;
     double low = 0.0;
@@ -291,7 +315,11 @@ ParameterValues ParameterForm::Values() const {
         values.emplace(spec.name, static_cast<QCheckBox*>(widget)->isChecked());
         break;
       case ParameterType::kString:
-        values.emplace(spec.name, static_cast<QLineEdit*>(widget)->text().toStdString());
+        if (const auto* combo = qobject_cast<const QComboBox*>(widget)) {
+          values.emplace(spec.name, combo->currentText().toStdString());
+        } else {
+          values.emplace(spec.name, static_cast<QLineEdit*>(widget)->text().toStdString());
+        }
         break;
     }
   }

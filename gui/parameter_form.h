@@ -24,7 +24,8 @@ namespace formwork_gui {
 ///             showing the shortest text that reads back as the same double;
 ///   int    -> QSpinBox limited likewise (and to the range of a Qt int);
 ///   bool   -> QCheckBox;
-///   string -> QLineEdit.
+///   string -> QComboBox of the declared choices in their order, or QLineEdit where the spec
+///             declares none (any string).
 /// Each row's label is the parameter name (with its unit) and its tooltip the spec's tooltip;
 /// the form's tooltip is the owner's description. The controls start at the declared defaults.
 ///
@@ -58,7 +59,8 @@ class ParameterForm : public QWidget {
   /// Sets the controls to `values` (names not declared are refused, like a wrong type: throws
   /// formwork::Error naming the owner and parameter). A double or int outside the control's
   /// range is refused too, rather than silently clamped. Parameters not in `values` keep their
-  /// control's value. Clears the inline error.
+  /// control's value. A word that is not among a combo box's choices is refused too. Clears the
+/// inline error.
   void SetValues(const formwork::ParameterValues& values);
   /// Puts every control back to its declared default.
   void ResetToDefaults();

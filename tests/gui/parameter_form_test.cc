@@ -14,6 +14,7 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
@@ -70,6 +71,10 @@ ParameterValue OtherValue(const ParameterSpec& spec) {
       return value == start ? value + 1e-3 : value;
     }
     case ParameterType::kString:
+      // A word of a fixed set: another of its words (the last one not the default).
+      for (auto it = spec.choices.rbegin(); it != spec.choices.rend(); ++it) {
+        if (*it != std::get<std::string>(spec.default_value)) return *it;
+      }
       return std::string("some text, not a mode: ünïcode");
   }
   return {};
@@ -125,6 +130,17 @@ void CheckForm(const Descriptor& descriptor, ParameterForm& form) {
         break;
       }
       case ParameterType::kString: {
+        if (!spec.choices.empty()) {
+          auto* combo = qobject_cast<QComboBox*>(control);
+          ASSERT_NE(combo, nullptr);
+          ASSERT_EQ(combo->count(), static_cast<int>(spec.choices.size()));
+          for (int i = 0; i < combo->count(); ++i) {
+            EXPECT_EQ(combo->itemText(i).toStdString(), spec.choices[static_cast<size_t>(i)]);
+          }
+          EXPECT_EQ(combo->currentText().toStdString(), std::get<std::string>(spec.default_value));
+          EXPECT_FALSE(combo->isEditable());
+          break;
+        }
         auto* edit = qobject_cast<QLineEdit*>(control);
         ASSERT_NE(edit, nullptr);
         EXPECT_EQ(edit->text().toStdString(), std::get<std::string>(spec.default_value));
@@ -191,27 +207,76 @@ TEST(ParameterForm, OutOfTreeExamples) {
   CheckAll(examples.panel_types(), &ParameterForm::ForPanelType);
 }
 
-TEST(ParameterForm, ShowsTheFactorysRefusalInline) {
+// energy.conformal's "form" declares its three words: the form offers exactly those in a combo
+// box, and picking one with the keyboard is what the block gets.
+TEST(ParameterForm, ChoicesAreAComboBox) {
   const formwork::EnergyBlockDescriptor& conformal =
       formwork::testing::BuildTreePlugins().GetEnergyBlock("energy.conformal");
   std::unique_ptr<ParameterForm> form(ParameterForm::ForEnergyBlock(conformal));
   form->show();
-  auto* edit = qobject_cast<QLineEdit*>(form->control("form"));
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(form.get()));
+  auto* combo = qobject_cast<QComboBox*>(form->control("form"));
+  ASSERT_NE(combo, nullptr);
+  QStringList items;
+  for (int i = 0; i < combo->count(); ++i) items << combo->itemText(i);
+  EXPECT_EQ(items, QStringList({"incircle", "cotangent", "angle"}));
+  EXPECT_EQ(combo->currentText(), "incircle");
+  int edits = 0;
+  QObject::connect(form.get(), &ParameterForm::ValuesEdited, [&edits] { ++edits; });
+  // Down twice from incircle: angle, as a user would pick it.
+  combo->setFocus();
+  QTest::keyClick(combo, Qt::Key_Down);
+  QTest::keyClick(combo, Qt::Key_Down);
+  EXPECT_EQ(combo->currentText(), "angle");
+  EXPECT_EQ(edits, 2);
+  EXPECT_EQ(form->Values().at("form"), ParameterValue(std::string("angle")));
+  EXPECT_EQ(form->Validate(), QString());
+  // The engine builds the block the form describes.
+  EXPECT_NE(conformal.create(formwork::ResolveParameters(conformal.id, conformal.parameters, form->Values())),
+            nullptr);
+  // A word outside the choices cannot be put into the combo box; a refused call changes nothing.
+  try {
+    form->SetValues({{"form", std::string("bogus")}});
+    ADD_FAILURE() << "a word outside the choices was accepted";
+  } catch (const formwork::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "energy.conformal: parameter 'form' = \"bogus\" is not one of the control's choices");
+  }
+  EXPECT_EQ(combo->currentText(), "angle");
+  form->SetValues({{"form", std::string("cotangent")}});
+  EXPECT_EQ(combo->currentText(), "cotangent");
+  form->ResetToDefaults();
+  EXPECT_EQ(combo->currentText(), "incircle");
+}
+
+// A free string parameter stays a line edit, and the engine's refusal of what was typed is
+// shown inline, word for word.
+TEST(ParameterForm, ShowsTheEnginesRefusalInline) {
+  ParameterSpec mode;
+  mode.name = "mode";
+  mode.type = ParameterType::kString;
+  mode.default_value = std::string("fast");
+  mode.tooltip = "How to run.";
+  const ParameterForm::Check check = [](const ParameterValues& resolved) {
+    const std::string& value = formwork::GetString(resolved, "mode");
+    if (value != "fast" && value != "exact") throw formwork::Error("energy.test", "unknown mode '" + value + "'");
+  };
+  std::unique_ptr<ParameterForm> form(new ParameterForm("energy.test", {mode}, "A test block.", check));
+  form->show();
+  auto* edit = qobject_cast<QLineEdit*>(form->control("mode"));
   ASSERT_NE(edit, nullptr);
   // Typed like a user: select all, type a mode the block does not know.
   edit->selectAll();
   QTest::keyClicks(edit, "bogus");
-  ASSERT_EQ(std::get<std::string>(form->Values().at("form")), "bogus");
+  ASSERT_EQ(std::get<std::string>(form->Values().at("mode")), "bogus");
   const QString message = form->Validate();
-  EXPECT_EQ(message.toStdString(), EngineMessage(conformal, form->Values()));
-  EXPECT_TRUE(message.startsWith("energy.conformal: ")) << message.toStdString();
-  EXPECT_NE(message.indexOf("bogus"), -1);
+  EXPECT_EQ(message.toStdString(), "energy.test: unknown mode 'bogus'");
   const auto* label = form->findChild<QLabel*>("parameter_error");
   ASSERT_NE(label, nullptr);
   EXPECT_TRUE(label->isVisible());
   EXPECT_EQ(label->text(), message);
   // Fixing the value clears the message.
-  edit->setText("angle");
+  edit->setText("exact");
   EXPECT_EQ(form->Validate(), QString());
   EXPECT_FALSE(label->isVisible());
 }
