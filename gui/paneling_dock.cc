@@ -39,6 +39,7 @@
 #include "paneling_threshold_brush.h"
 #include "paneling_thresholds.h"
 #include "paneling_view.h"
+#include "python_console_echo.h"
 #include "workbench_document.h"
 
 namespace formwork_gui {
@@ -58,6 +59,22 @@ QDoubleSpinBox* Spin(QWidget* parent, double min, double max, double value, doub
   spin->setValue(value);
   spin->setSuffix(suffix);
   return spin;
+}
+
+// `text` as a double-quoted Python literal (backslashes, quotes and control characters escaped).
+QString PythonStringLiteral(const std::string& text) {
+  QString out = QStringLiteral("\"");
+  for (const QChar c : QString::fromStdString(text)) {
+    if (c == QLatin1Char('\\') || c == QLatin1Char('"')) {
+      out += QLatin1Char('\\');
+      out += c;
+    } else if (c.unicode() < 0x20) {
+      out += QStringLiteral("\\x%1").arg(c.unicode(), 2, 16, QLatin1Char('0'));
+    } else {
+      out += c;
+    }
+  }
+  return out + QLatin1Char('"');
 }
 
 bool HasPanels(const formwork::Session& session) {
@@ -401,6 +418,14 @@ bool PanelingPanel::Run() {
   progress_->setValue(0);
   step_->setText(tr("starting %1").arg(QString::fromStdString(formwork::PanelingModeName(mode))));
   run_generation_ = document_generation_;
+  // The console's equivalent, when there is one: without painted thresholds the run is
+  // formwork.panel on the design file (with them, the design the run reads exists only here).
+  if (!document_.field(kKinkThresholdField)) {
+    EchoCommand(QStringLiteral("formwork.panel(%1, mode=%2, threads=%3)")
+                    .arg(PythonStringLiteral(document_.session().source),
+                         PythonStringLiteral(formwork::PanelingModeName(mode)))
+                    .arg(threads_->value()));
+  }
   runner_->Start(std::move(design), mode, threads_->value());
   return true;
 }

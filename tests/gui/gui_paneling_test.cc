@@ -22,6 +22,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QStringList>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QTest>
@@ -43,6 +44,7 @@
 #include "paneling_threshold_brush.h"
 #include "paneling_thresholds.h"
 #include "paneling_view.h"
+#include "python_console_echo.h"
 #include "screenshot.h"
 #include "tools/view_picking.h"
 #include "workbench_document.h"
@@ -140,7 +142,15 @@ TEST(PanelingView, RunShowsPanelTypesMoldsSamplesAndUndoRemovesIt) {
   ASSERT_TRUE(bench.window.OpenFile(QString::fromStdString(bench.design)));
   EXPECT_TRUE(bench.panel->isEnabled());
   const int undo_before = bench.document().undo_stack()->count();
+  QStringList echoed;
+  const int listener = 0;
+  ListenToEchoedCommands(&listener, [&echoed](const QString& line) { echoed << line; });
   ASSERT_TRUE(bench.RunAndWait());
+  StopListeningToEchoedCommands(&listener);
+  // The console's equivalent of the run (no painted thresholds: formwork.panel on the file).
+  EXPECT_TRUE(echoed.contains(QStringLiteral("formwork.panel(\"%1\", mode=\"full\", threads=2)")
+                                  .arg(QString::fromStdString(bench.design))))
+      << echoed.join('|').toStdString();
   ASSERT_TRUE(bench.document().session().result.has_value());
   const nlohmann::json report = bench.report();
   const int panels = report.at("panels").get<int>();
