@@ -473,6 +473,17 @@ void PanelingPanel::OnFinished(std::shared_ptr<const PanelingRun> run) {
   result.report["mode"] = mode;
   last_run_ = run;
   progress_->setValue(progress_->maximum());
+  // The run's own geometry: each panel's trim loop and each sample at its final position (the
+  // design may have changed on disk since the view last read it).
+  std::vector<std::vector<Eigen::Vector3d>> loops(run->design.layout.faces.size());
+  for (const formwork::PanelResult& panel : run->result.panels) {
+    if (panel.segment >= 0 && panel.segment < static_cast<int>(loops.size())) loops[panel.segment] = panel.boundary;
+  }
+  const std::vector<formwork::SampleOutcome>& outcomes = run->result.sample_thresholds.samples;
+  Eigen::MatrixX3d positions(static_cast<Eigen::Index>(outcomes.size()), 3);
+  for (size_t l = 0; l < outcomes.size(); ++l) positions.row(static_cast<Eigen::Index>(l)) = outcomes[l].position.transpose();
+  overlay_->SetGeometry(std::move(loops), std::move(positions));
+  geometry_ready_ = true;
   const std::vector<formwork::SampleOutcome>& samples = run->result.sample_thresholds.samples;
   QUndoStack* undo = document_.undo_stack();
   // One undo step: the mode used (the engine's setup of a paneling session), the report and
