@@ -26,6 +26,7 @@ GroundPathTool::GroundPathTool(MeshView& view, QObject* parent) : QObject(parent
   actor_->GetProperty()->RenderPointsAsSpheresOn();
   actor_->GetProperty()->LightingOff();
   actor_->PickableOff();
+  actor_->VisibilityOff();
   view_.renderer()->AddActor(actor_);
   view_.installEventFilter(this);
 }
@@ -119,6 +120,8 @@ void GroundPathTool::Redraw() {
   lines_->SetLines(lines);
   lines_->SetVerts(vertices);
   lines_->Modified();
+  // Nothing drawn: no prop at all, so the camera's fit of the visible props ignores it.
+  actor_->SetVisibility(points->GetNumberOfPoints() > 0);
   view_.Redraw();
 }
 
