@@ -102,6 +102,25 @@ double AreaChange(const Positions& before, const Positions& after, const FaceInd
   return faces.empty() ? 0 : std::sqrt(sum / faces.size());
 }
 
+
+// Bilinear samples of a per-pixel weight map at the vertices (pixel centres at half-integers,
+// clamped at the border like SampleBilinear), checked positive so the energies stay weighted.
+Eigen::VectorXd SampleWeightMap(const Eigen::MatrixXf& map, const Positions& rest) {
+  const int height = static_cast<int>(map.rows()), width = static_cast<int>(map.cols());
+  Eigen::VectorXd weights(rest.rows());
+  for (Eigen::Index v = 0; v < rest.rows(); ++v) {
+    const double x = std::clamp(rest(v, 0) - 0.5, 0.0, width - 1.0);
+    const double y = std::clamp(rest(v, 1) - 0.5, 0.0, height - 1.0);
+    const int x0 = std::min(static_cast<int>(x), width - 1), y0 = std::min(static_cast<int>(y), height - 1);
+    const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
+    const double fx = x - x0, fy = y - y0;
+    weights[v] = (1 - fy) * ((1 - fx) * map(y0, x0) + fx * map(y0, x1)) + fy * ((1 - fx) * map(y1, x0) + fx * map(y1, x1));
+    if (!(weights[v] > 0)) {
+      throw Error("salience", fmt::format("the weight at vertex {} is {}; salience weights must be positive", v, weights[v]));
+    }
+  }
+  return weights;
+}
 }  // namespace
 
 std::pair<double, double> LineDeviation(const std::vector<Eigen::Vector2d>& points) {
@@ -167,7 +186,14 @@ ImageDeformationResult DeformImage(const Image& photo, const ImageDeformationSet
   deformation.planar = true;
   deformation.constraints.clear();
   deformation.fixed.clear();
-  if (setup.salience) {
+  if (setup.salience && setup.salience->weight_map.size() > 0) {
+    const Eigen::MatrixXf& map = setup.salience->weight_map;
+    if (map.rows() != photo.height || map.cols() != photo.width) {
+      throw Error("salience", fmt::format("the weight map is {} x {} pixels, the photo {} x {}", map.cols(),
+                                          map.rows(), photo.width, photo.height));
+    }
+    deformation.weights.vertex_weights = SampleWeightMap(map, rest);
+  } else if (setup.salience) {
     const Image salience = ReadImage(setup.salience->image);
     const Eigen::MatrixXf gray = ToGray(salience);
     Image gray_image;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "formwork/session_solve.h"
 
+#include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -9,6 +11,7 @@
 #include "formwork/error.h"
 #include "formwork/image.h"
 #include "formwork/image_deformation.h"
+#include "formwork/image_mesh.h"
 #include "formwork/mesh_io.h"
 #include "formwork/paneling_design.h"
 #include "formwork/paneling_output.h"
@@ -51,13 +54,39 @@ SessionResult SolveMesh(Session& session, const PluginRegistry& registry, const 
   return result;
 }
 
+// The per-vertex field on `mesh` (pixel coordinates) as a per-pixel map: each pixel centre
+// takes the linear interpolation of the field in the triangle containing it. The mesh covers
+// the whole rectangle, so every pixel is reached (one on an edge takes the last triangle's value,
+// which equals the others' there).
+Eigen::MatrixXf RasterizeVertexField(const Mesh& mesh, const Eigen::VectorXd& values, int width, int height) {
+  Eigen::MatrixXf map = Eigen::MatrixXf::Constant(height, width, std::nanf(""));
+  const Positions& p = mesh.positions();
+  const FaceIndices& faces = mesh.faces();
+  constexpr double kInside = -1e-9;
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const Eigen::Vector2d a = p.row(faces(f, 0)).head<2>(), b = p.row(faces(f, 1)).head<2>(), c = p.row(faces(f, 2)).head<2>();
+    const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    if (area == 0) continue;
+    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x(), b.x(), c.x()}) - 0.5)));
+    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(std::max({a.x(), b.x(), c.x()}) - 0.5)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y(), b.y(), c.y()}) - 0.5)));
+    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(std::max({a.y(), b.y(), c.y()}) - 0.5)));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const Eigen::Vector2d q(x + 0.5, y + 0.5);
+        auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+        const double wa = cross(b - q, c - q) / area, wb = cross(c - q, a - q) / area, wc = 1.0 - wa - wb;
+        if (wa < kInside || wb < kInside || wc < kInside) continue;
+        map(y, x) = static_cast<float>(wa * values[faces(f, 0)] + wb * values[faces(f, 1)] + wc * values[faces(f, 2)]);
+      }
+    }
+  }
+  return map;
+}
+
 SessionResult SolveImage(const Session& session, const PluginRegistry& registry, const SessionSolveOptions& options) {
   const Image photo = ReadImage(session.source);
-  // Relative paths in the setup (the salience image) resolve against the folder of `source`.
-  const std::string source = options.where.empty() ? session.source : options.where;
-  ImageDeformationSetup setup = ParseImageDeformationSetup(session.setup, photo.width, photo.height, source);
-  setup.deformation.solver.num_threads = options.num_threads;
-  setup.deformation.solver.callback = options.solver_progress;
+  const ImageDeformationSetup setup = ImageSessionSetup(session, photo, options);
   const ImageDeformationResult deformed = DeformImage(photo, setup, registry);
   SessionResult result;
   result.positions = deformed.deformed;
@@ -89,6 +118,40 @@ SessionResult SolvePaneling(const Session& session, const PluginRegistry& regist
 }
 
 }  // namespace
+
+Mesh ImageSessionMesh(int width, int height) { return TriangulateImage(width, height, {}, {}, {}).mesh; }
+
+ImageDeformationSetup ImageSessionSetup(const Session& session, const Image& photo, const SessionSolveOptions& options) {
+  // Relative paths in the setup (the salience image) resolve against the folder of `source`.
+  const std::string source = Where(session, options);
+  ImageDeformationSetup setup = ParseImageDeformationSetup(session.setup, photo.width, photo.height, source);
+  setup.deformation.solver.num_threads = options.num_threads;
+  setup.deformation.solver.callback = options.solver_progress;
+  const auto field = session.fields.find("salience");
+  if (field == session.fields.end()) return setup;
+  const Eigen::VectorXd& values = field->second.values;
+  if (field->second.domain != "vertex") {
+    throw Error(source, "field 'salience' must be per vertex (domain \"vertex\")");
+  }
+  if (setup.salience) {
+    throw Error(source, "setup.salience and the painted field 'salience' both give salience weights; keep one");
+  }
+  const Mesh mesh = ImageSessionMesh(photo.width, photo.height);
+  if (values.size() != mesh.num_vertices()) {
+    throw Error(source, fmt::format("field 'salience' has {} values, but the triangulated photo ({} x {}) has {} "
+                                    "vertices",
+                                    values.size(), photo.width, photo.height, mesh.num_vertices()));
+  }
+  for (Eigen::Index v = 0; v < values.size(); ++v) {
+    if (!(values[v] > 0)) {
+      throw Error(source, fmt::format("field 'salience': vertex {} has weight {}; salience weights must be positive",
+                                      v, values[v]));
+    }
+  }
+  setup.salience.emplace();
+  setup.salience->weight_map = RasterizeVertexField(mesh, values, photo.width, photo.height);
+  return setup;
+}
 
 const SessionResult& SolveSession(Session& session, const PluginRegistry& registry,
                                   const SessionSolveOptions& options) {

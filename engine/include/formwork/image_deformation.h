@@ -55,6 +55,11 @@ struct ImageSalience {
   std::string image;  ///< path (relative paths are resolved against the constraints file)
   double min = 1.0;
   double max = 10.0;
+  /// Instead of `image`, when not empty: the weights themselves per pixel of the photo
+  /// (`height x width`, row y and column x, each > 0), sampled bilinearly at every vertex with
+  /// pixel centres at half-integers; `min` and `max` do not apply. This is how a salience
+  /// field painted on an image session reaches the solve (session_solve.h).
+  Eigen::MatrixXf weight_map;
 };
 
 /// Everything an image constraints file asks for.

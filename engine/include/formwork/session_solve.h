@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "formwork/image.h"
+#include "formwork/image_deformation.h"
 #include "formwork/paneling.h"
 #include "formwork/plugin_registry.h"
 #include "formwork/session.h"
@@ -36,9 +38,10 @@ struct SessionSolveOptions {
 /// - mesh: reads the source mesh, checks it against the session (CheckSessionMesh), parses the
 ///   setup as a constraints file (docs/constraints.md), applies the "adaptive_weights" field
 ///   (per vertex, each > 0) as the preservation energies' adaptive weights, and deforms.
-/// - image: reads the photo, parses the setup as an image constraints file
-///   (docs/image_deformation.md) and deforms; positions are the deformed vertices of the
-///   triangulated photo.
+/// - image: reads the photo, builds its setup with ImageSessionSetup (the setup parsed as an
+///   image constraints file, docs/image_deformation.md, and a painted "salience" field) and
+///   deforms; positions are the deformed vertices of the triangulation of the solve (the one
+///   whose constraint edges are the setup's curves, not ImageSessionMesh).
 /// - paneling: reads the design (the source) and runs the paneling; the setup may hold "mode"
 ///   ("full", "single-discrete", "greedy"); positions stay empty, the report is that of
 ///   `formwork panel --json`.
@@ -47,6 +50,23 @@ struct SessionSolveOptions {
 /// session's previous result is kept.
 const SessionResult& SolveSession(Session& session, const PluginRegistry& registry,
                                   const SessionSolveOptions& options = {});
+
+/// The triangulated photo that an image session's per-vertex fields are defined on (and that
+/// the GUI shows and paints): formwork::TriangulateImage of the `width` x `height` rectangle
+/// with default ImageMeshOptions and no curves or points. It does not change when constraints
+/// are added, so a painted field stays valid while the setup is edited.
+Mesh ImageSessionMesh(int width, int height);
+
+/// What SolveSession runs for the image session `session` on its photo `photo`: the setup
+/// parsed as an image constraints file (its messages naming options.where, or the source), the
+/// solver's threads and progress from `options`, and, when the session has a "salience" field,
+/// that field as the salience weights. The field holds one weight (> 0) per vertex of
+/// ImageSessionMesh(photo.width, photo.height): the factor of the conformal and areal energies
+/// at that point of the photo, interpolated linearly inside its triangles; it replaces the
+/// setup's "salience" image, so a session that has both is refused. Throws formwork::Error
+/// naming the session and the problem (wrong domain or count, a weight that is not positive).
+ImageDeformationSetup ImageSessionSetup(const Session& session, const Image& photo,
+                                        const SessionSolveOptions& options = {});
 
 /// The source mesh with the result's positions (mesh sessions with a result), else throws
 /// formwork::Error naming `where`.
