@@ -59,6 +59,12 @@ target_sources(formwork_gui_core PRIVATE
   paneling_threshold_brush.cc
   paneling_thresholds.cc
   paneling_view.cc)
+# The image mode: the photo textured in a 2D view, image constraints drawn on it, salience
+# painting, deformation with progress and cancel, before/after, export (docs/gui.md, "Image mode").
+target_sources(formwork_gui_core PRIVATE
+  image_mode_dock.cc
+  image_result.cc
+  image_view.cc)
 target_include_directories(formwork_gui_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formwork_gui_core PUBLIC formwork_engine Qt5::Widgets Qt5::OpenGL
                       ${VTK_LIBRARIES})

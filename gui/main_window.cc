@@ -38,6 +38,7 @@
 #include "histogram_widget.h"
 #include "map_range_panel.h"
 #include "constraint_dock.h"
+#include "image_mode_dock.h"
 #include "paint_dock.h"
 #include "paint_tool.h"
 #include "paneling_dock.h"
@@ -323,6 +324,7 @@ void MainWindow::CreateDocks() {
   histogram_ = new HistogramWidget(this);
   AddDock(QStringLiteral("histogram_dock"), tr("Histogram"), histogram_);
   CreateToolDocks();
+  AddImageModeDock(*this);  // image_mode_dock.h: the dock and Tools > Image mode
   InstallPanelingPanel(*this);  // paneling_dock.h: the dock and Tools > Paneling
 #ifdef FORMWORK_GUI_HAVE_PYTHON
   AddPythonConsoleDock(*this);  // starts Python when first shown (python_console_host.h)

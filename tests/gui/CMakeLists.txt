@@ -128,6 +128,36 @@ if(TARGET formwork_python_embed)
     FIXTURES_REQUIRED gui_console_png TIMEOUT 60)
 endif()
 
+# The image mode on a synthetic photo (gui_image_test.cc): the textured 2D view, a line and
+# pins drawn by clicks, salience painted with a drag, a deformation with cancel, before and
+# after, export; a screenshot of each state, checked afterwards.
+set(_image_shots ${CMAKE_CURRENT_BINARY_DIR}/image_shots)
+file(MAKE_DIRECTORY ${_image_shots})
+set(_image_pngs image_photo.png image_constraints.png image_salience.png image_compare.png)
+add_executable(gui_image_test gui_image_test.cc)
+target_link_libraries(gui_image_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
+target_compile_definitions(gui_image_test PRIVATE FORMWORK_GUI_IMAGE_SHOT_DIR="${_image_shots}")
+set_target_properties(gui_image_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+vtk_module_autoinit(TARGETS gui_image_test MODULES ${_vtk_modules})
+# The deformation needs these energy blocks, built against this engine.
+add_dependencies(gui_image_test energy_conformal energy_areal energy_position energy_path_curvature
+                 energy_length energy_area)
+add_test(NAME gui.image.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_image_pngs} WORKING_DIRECTORY ${_image_shots})
+add_test(NAME gui.image
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 $<TARGET_FILE:gui_image_test> --gtest_color=no)
+set_tests_properties(gui.image.clean PROPERTIES FIXTURES_SETUP gui_image_clean)
+set_tests_properties(gui.image PROPERTIES
+  FIXTURES_REQUIRED gui_image_clean FIXTURES_SETUP gui_image_png
+  TIMEOUT 300 RESOURCE_LOCK xvfb
+  ENVIRONMENT "QT_QPA_PLATFORM=xcb;FORMWORK_PLUGIN_PATH=")
+foreach(_png IN LISTS _image_pngs)
+  add_test(NAME gui.image.check.${_png}
+           COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_image_shots}/${_png}
+                   --size 640x480 --min-colours 100 --min-mesh-fraction 0.05)
+  set_tests_properties(gui.image.check.${_png} PROPERTIES FIXTURES_REQUIRED gui_image_png TIMEOUT 60)
+endforeach()
+
 # The paneling view (gui_paneling_test.cc) on a small design the test writes: a run through the
 # dock with its signals, panel types and molds as drawn, the mold-reuse histogram, sample maps,
 # save, export, undo, cancel, a kink-threshold stroke and ground-path visibility; screenshots
