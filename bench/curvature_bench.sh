@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: MIT
 # Curvature-domain processing on the full bunny00 (37,706 vertices) with its base fixed: clamp,
 # cross-scale and enhance side by side (thesis Fig. 3.21, Table 3.1), and the one-sided clamp
-# on fandisk (Fig. 3.23). Prints sigma, iterations and seconds per case and leaves the
-# reports in $OUT. Usage: bench/curvature_bench.sh BUILD_DIR [OUT_DIR]
+# on fandisk (Fig. 3.23). Prints sigma, iterations, seconds and frozen (fixed vertices whose
+# targets no solve can reach) per case and leaves the reports in $OUT.
+# Usage: bench/curvature_bench.sh BUILD_DIR [OUT_DIR]
 set -eu
 BUILD=${1:?usage: curvature_bench.sh BUILD_DIR [OUT_DIR]}
 OUT=${2:-$BUILD/curvature_bench}
@@ -41,8 +42,9 @@ python3 - "$OUT" <<'PY'
 import json, sys
 out = sys.argv[1]
 thesis = {"bunny_clamp": .821, "bunny_cross_scale": .963, "bunny_enhance": .721, "fandisk_clamp": None}
-print(f"{'case':<20} {'sigma':>7} {'thesis':>7} {'iter':>5} {'solves':>6} {'seconds':>8}")
+print(f"{'case':<20} {'sigma':>7} {'thesis':>7} {'iter':>5} {'solves':>6} {'seconds':>8} {'frozen':>7}")
 for case, t in thesis.items():
     r = json.load(open(f"{out}/{case}.report.json"))
-    print(f"{case:<20} {r['sigma']:7.3f} {t if t else '-':>7} {r['iterations']:5d} {r['solves']:6d} {r['seconds']:8.1f}")
+    print(f"{case:<20} {r['sigma']:7.3f} {t if t else '-':>7} {r['iterations']:5d} {r['solves']:6d} {r['seconds']:8.1f} "
+          f"{r['layers'][0].get('frozen', 0):7d}")
 PY
