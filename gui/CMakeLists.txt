@@ -75,7 +75,7 @@ target_compile_options(formwork_gui_core PRIVATE -Wall -Wextra)
 # is built; without it the console is simply absent (FORMWORK_GUI_HAVE_PYTHON undefined).
 if(TARGET formwork_python_embed)
   target_sources(formwork_gui_core PRIVATE python_console.cc python_console_host.cc
-                                           python_console_module.cc)
+                                           python_console_module.cc python_console_action_echo.cc)
   target_link_libraries(formwork_gui_core PUBLIC formwork_python_embed PRIVATE pybind11::embed)
   target_compile_definitions(formwork_gui_core PUBLIC FORMWORK_GUI_HAVE_PYTHON)
 endif()

@@ -171,6 +171,8 @@ bool PythonConsole::RunLine(const QString& line) {
   if (!line.trimmed().isEmpty() && (history_.isEmpty() || history_.last() != line)) history_.append(line);
   history_position_ = history_.size();
   pending_.clear();
+  // What the line does to the window is the line itself: its GUI actions do not echo again.
+  const EchoSuppression quiet;
   const bool more = console_->Push(line.toStdString());
   UpdatePrompt();
   return more;

@@ -13,9 +13,32 @@ namespace formwork_gui {
 
 /// Records `line` (e.g. "formwork.deform(...)") as what the user just did. The console shows it
 /// and adds it to its history (Up recalls it). Lines echoed while no console listens are kept
-/// (the most recent kEchoBacklog) and handed to the next one that starts listening. Call on the
-/// GUI thread.
+/// (the most recent kEchoBacklog) and handed to the next one that starts listening. Dropped
+/// while echoing is off (SetEchoEnabled) or suppressed (EchoSuppression). Call on the GUI
+/// thread.
 void EchoCommand(const QString& line);
+
+/// View > Echo GUI actions in console: whether EchoCommand records anything (on at start).
+void SetEchoEnabled(bool enabled);
+bool EchoEnabled();
+
+/// While one exists, EchoCommand drops lines: the console is running what the user typed, and
+/// the GUI actions that line causes (formwork.gui.open(...) opening a file) are that line
+/// itself, already in the history. Nests.
+class EchoSuppression {
+ public:
+  EchoSuppression();
+  ~EchoSuppression();
+  EchoSuppression(const EchoSuppression&) = delete;
+  EchoSuppression& operator=(const EchoSuppression&) = delete;
+};
+
+/// `text` as a Python str literal that evaluates back to exactly `text` ("a\"b" for a"b;
+/// backslashes, quotes and control characters escaped; other characters as they are).
+QString PythonString(const QString& text);
+/// `value` as a Python float literal that reads back as the same double (repr's shortest
+/// round-trip text: "0.1", "1e-07", "2.0").
+QString PythonFloat(double value);
 
 constexpr int kEchoBacklog = 1000;
 

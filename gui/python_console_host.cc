@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "python_console_host.h"
 
+#include <cmath>
 #include <memory>
 
 #include <QLabel>
@@ -11,6 +12,8 @@
 #include "formwork/error.h"
 #include "formwork/session.h"
 #include "main_window.h"
+#include "paint_tool.h"
+#include "python_console_action_echo.h"
 #include "mesh_view.h"
 #include "python_console.h"
 #include "screenshot.h"
@@ -67,6 +70,56 @@ std::optional<std::string> MainWindowScriptHost::SourceFile() const {
   return source;
 }
 
+void MainWindowScriptHost::OpenFile(const std::string& path) {
+  window_->document()->Open(QString::fromStdString(path));
+}
+
+void MainWindowScriptHost::Save(const std::string& path) {
+  WorkbenchDocument* document = window_->document();
+  if (!document->has_mesh()) throw formwork::Error("formwork.gui.save", "no document is open");
+  QString target = QString::fromStdString(path);
+  if (target.isEmpty()) target = document->session_path();
+  if (target.isEmpty()) {
+    throw formwork::Error("formwork.gui.save", "the session has no file yet: give a path");
+  }
+  if (!window_->SaveSessionAs(target)) throw formwork::Error("formwork.gui.save", "could not save " + target.toStdString());
+}
+
+void MainWindowScriptHost::ShowMap(const std::string& id) {
+  if (!window_->ShowMap(QString::fromStdString(id))) {
+    throw formwork::Error("formwork.gui.show_map", "map '" + id + "' is not available for the open document");
+  }
+}
+
+void MainWindowScriptHost::Undo() { window_->document()->undo_stack()->undo(); }
+
+void MainWindowScriptHost::Redo() { window_->document()->undo_stack()->redo(); }
+
+void MainWindowScriptHost::SetFieldValues(const std::string& name, const std::map<int, double>& values) {
+  WorkbenchDocument* document = window_->document();
+  if (!document->has_mesh()) throw formwork::Error("formwork.gui.set_field_values", "no mesh is open");
+  const int num_vertices = document->source_mesh().num_vertices();
+  const FieldValue before = document->field(name);
+  formwork::SessionField after;
+  after.values = before && before->values.size() == num_vertices ? before->values
+                                                                 : Eigen::VectorXd::Ones(num_vertices);
+  for (const auto& [vertex, value] : values) {
+    if (vertex < 0 || vertex >= num_vertices) {
+      throw formwork::Error("formwork.gui.set_field_values", "vertex " + std::to_string(vertex) +
+                                                                 " is out of range (the mesh has " +
+                                                                 std::to_string(num_vertices) + " vertices)");
+    }
+    if (!std::isfinite(value) || (name == kAdaptiveWeightsField && !(value > 0))) {
+      throw formwork::Error("formwork.gui.set_field_values",
+                            "vertex " + std::to_string(vertex) + ": value " + std::to_string(value) +
+                                (name == kAdaptiveWeightsField ? " (adaptive weights must be positive)" : " is not finite"));
+    }
+    after.values[vertex] = value;
+  }
+  document->Push(new SetFieldCommand(document, name, before, FieldValue(std::move(after)),
+                                     QString("Set %1 from the console").arg(QString::fromStdString(name))));
+}
+
 namespace {
 
 // The dock's content: empty until first shown, then the console. Owns the host, and detaches
@@ -104,6 +157,8 @@ class ConsolePane : public QWidget {
 }  // namespace
 
 QDockWidget* AddPythonConsoleDock(MainWindow& window) {
+  // GUI actions echo from the start (kept until the console first opens).
+  InstallActionEcho(window);
   auto* pane = new ConsolePane(&window, nullptr);
   QDockWidget* dock = window.AddDock("python_console_dock", "Python console", pane, Qt::BottomDockWidgetArea);
   QObject::connect(dock, &QDockWidget::visibilityChanged, pane, [pane](bool visible) {

@@ -40,6 +40,18 @@ class MainWindowScriptHost : public ScriptHost {
   void WriteSessionSnapshot(const std::string& path) const override;
   std::optional<std::string> SessionFile() const override;
   std::optional<std::string> SourceFile() const override;
+  /// WorkbenchDocument::Open: a failure is the script's formwork.Error, not a message box.
+  void OpenFile(const std::string& path) override;
+  /// MainWindow::SaveSessionAs (the view state and the tool docks' state go in as with
+  /// File > Save); an empty `path` is the session's own file, refused if it has none.
+  void Save(const std::string& path) override;
+  /// MainWindow::ShowMap; refuses an id the window does not offer now.
+  void ShowMap(const std::string& id) override;
+  void Undo() override;
+  void Redo() override;
+  /// One SetFieldCommand with the changed values; refuses unknown vertices and non-finite
+  /// values (adaptive_weights: values <= 0 too, as the brush and the solve do).
+  void SetFieldValues(const std::string& name, const std::map<int, double>& values) override;
 
  private:
   MainWindow* window_;

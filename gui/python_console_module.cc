@@ -56,6 +56,15 @@ auto Call(Body body) -> decltype(body()) {
 
 }  // namespace
 
+void ScriptHost::OpenFile(const std::string&) { throw formwork::Error("formwork.gui.open", "this console has no window"); }
+void ScriptHost::Save(const std::string&) { throw formwork::Error("formwork.gui.save", "this console has no window"); }
+void ScriptHost::ShowMap(const std::string&) { throw formwork::Error("formwork.gui.show_map", "this console has no window"); }
+void ScriptHost::Undo() { throw formwork::Error("formwork.gui.undo", "this console has no window"); }
+void ScriptHost::Redo() { throw formwork::Error("formwork.gui.redo", "this console has no window"); }
+void ScriptHost::SetFieldValues(const std::string&, const std::map<int, double>&) {
+  throw formwork::Error("formwork.gui.set_field_values", "this console has no window");
+}
+
 ScriptHost* SetScriptHost(ScriptHost* host) {
   ScriptHost* previous = current_host;
   current_host = host;
@@ -100,6 +109,14 @@ PYBIND11_EMBEDDED_MODULE(_formwork_gui, m) {
   });
   m.def("write_session_snapshot", [](const std::string& path) {
     Call([&] { Host("session").WriteSessionSnapshot(path); });
+  });
+  m.def("open", [](const std::string& path) { Call([&] { Host("open").OpenFile(path); }); });
+  m.def("save", [](const std::string& path) { Call([&] { Host("save").Save(path); }); });
+  m.def("show_map", [](const std::string& id) { Call([&] { Host("show_map").ShowMap(id); }); });
+  m.def("undo", [] { Call([] { Host("undo").Undo(); }); });
+  m.def("redo", [] { Call([] { Host("redo").Redo(); }); });
+  m.def("set_field_values", [](const std::string& name, const std::map<int, double>& values) {
+    Call([&] { Host("set_field_values").SetFieldValues(name, values); });
   });
   m.def("session_file", [] { return Call([] { return Host("session_file").SessionFile(); }); });
   m.def("source_file", [] { return Call([] { return Host("source_file").SourceFile(); }); });

@@ -5,6 +5,7 @@
 // FORMWORK_BUILD_PYTHON (FORMWORK_GUI_HAVE_PYTHON defined).
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 
@@ -36,6 +37,21 @@ class ScriptHost {
   virtual std::optional<std::string> SessionFile() const = 0;
   /// The input file of the open document (the mesh, photo or design); nullopt if none.
   virtual std::optional<std::string> SourceFile() const = 0;
+
+  // What the GUI's actions do, so the lines they echo (python_console_echo.h) can be run. The
+  // defaults refuse (formwork::Error "formwork.gui.<name>: ...") for hosts without a window.
+  /// Opens a mesh, photo, design or session file as File > Open does.
+  virtual void OpenFile(const std::string& path);
+  /// Saves the session to `path`, or to its own file when `path` is empty (File > Save).
+  virtual void Save(const std::string& path);
+  /// Shows map `id` ("" hides it) as the map chooser does.
+  virtual void ShowMap(const std::string& id);
+  /// Edit > Undo and Edit > Redo (no-ops when there is nothing to undo or redo).
+  virtual void Undo();
+  virtual void Redo();
+  /// One undoable edit of the per-vertex field `name`: `values` maps vertex ids to new values;
+  /// the others keep theirs (1 where the field did not exist yet, the brush's blank value).
+  virtual void SetFieldValues(const std::string& name, const std::map<int, double>& values);
 };
 
 /// Makes `host` what formwork.gui talks to (nullptr: nothing, and formwork.gui's calls raise

@@ -105,7 +105,8 @@ set_tests_properties(gui.parameter_form PROPERTIES
 # is checked by the stdlib checker as the application's are.
 if(TARGET formwork_python_embed)
   set(_console_png ${CMAKE_CURRENT_BINARY_DIR}/python_console.png)
-  add_executable(gui_python_console_test python_console_test.cc python_console_host_test.cc)
+  add_executable(gui_python_console_test python_console_test.cc python_console_host_test.cc
+                                         python_console_echo_test.cc)
   target_link_libraries(gui_python_console_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
   target_compile_definitions(gui_python_console_test PRIVATE FORMWORK_GUI_CONSOLE_PNG="${_console_png}")
   set_target_properties(gui_python_console_test PROPERTIES

@@ -25,7 +25,7 @@ except ImportError:
 import formwork as _formwork
 
 __all__ = ["has_mesh", "mesh", "set_mesh", "refresh", "screenshot", "session", "session_file",
-           "source_file"]
+           "source_file", "open", "save", "show_map", "undo", "redo", "set_field_values"]
 
 
 def has_mesh():
@@ -54,6 +54,43 @@ def screenshot(path):
     """Writes what the view shows as a PNG to ``path`` (str or os.PathLike; written to a
     temporary file and renamed). Raises formwork.Error if it cannot be written."""
     _host.screenshot(os.fspath(path))
+
+
+def open(path):
+    """Opens a mesh, photo, paneling design or session file in the window, as File > Open
+    does (unsaved edits of the current document are dropped). Raises formwork.Error with the
+    engine's message if it cannot be read."""
+    _host.open(os.fspath(path))
+
+
+def save(path=None):
+    """Saves the open document as a session file, as File > Save (``path`` None: its own
+    file) or File > Save As (``path`` given; ".session.json" is appended if missing)."""
+    _host.save("" if path is None else os.fspath(path))
+
+
+def show_map(map_id):
+    """Shows a colour map as the map chooser does: "kappa1", "kappa2", "mean", "gaussian",
+    "kappa1_change", "energy", "field:adaptive_weights", ...; "" shows the plain surface.
+    Raises formwork.Error if the map is not available for the open document."""
+    _host.show_map(map_id)
+
+
+def undo():
+    """Edit > Undo (nothing if there is nothing to undo)."""
+    _host.undo()
+
+
+def redo():
+    """Edit > Redo (nothing if there is nothing to redo)."""
+    _host.redo()
+
+
+def set_field_values(name, values):
+    """One undoable edit of the per-vertex field ``name`` (e.g. "adaptive_weights", what the
+    brush paints): ``values`` maps vertex ids to new values; other vertices keep theirs (1 if
+    the field did not exist yet). This is the line a brush stroke echoes."""
+    _host.set_field_values(name, {int(v): float(x) for v, x in dict(values).items()})
 
 
 def session_file():
