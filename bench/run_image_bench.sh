@@ -6,6 +6,9 @@
 # Target on 2 cores: <= 0.5 s total.
 #
 # usage: bench/run_image_bench.sh [BUILD_DIR] [RUNS]   (default: build next to this dir, 5 runs)
+# The case is written with the Python module of MODULE_BUILD (default BUILD_DIR), for a build
+# directory configured without Python; REUSE_CASE=1 keeps a case already in OUT (back-to-back
+# comparisons of two engine libraries through LD_LIBRARY_PATH, which must not reach Python).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,9 +21,13 @@ mkdir -p "$OUT"
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 echo "load average before the runs: $(cut -d' ' -f1-3 /proc/loadavg)"
-PYTHONPATH=$BUILD/python "$PYTHON" "$ROOT/scripts/make_fisheye_case.py" "$OUT" "${MAX_EDGE_PX:-20}"
+if [[ -n "${REUSE_CASE:-}" && -f "$OUT/fisheye.json" && -f "$OUT/fisheye.png" ]]; then
+  echo "reusing the case in $OUT"
+else
+  PYTHONPATH=${MODULE_BUILD:-$BUILD}/python "$PYTHON" "$ROOT/scripts/make_fisheye_case.py" "$OUT" "${MAX_EDGE_PX:-20}"
+fi
 for run in $(seq 1 "$RUNS"); do
-  /usr/bin/time -f "run $run whole process: %e s wall, %U s user, %M KB max RSS" \
+  /usr/bin/time -f "run $run whole process: %e s wall, %U s user, %S s sys, %M KB max RSS" \
     "$FORMWORK" image "$OUT/fisheye.png" -c "$OUT/fisheye.json" -o "$OUT/corrected.png" \
     --report "$OUT/report.json" --overwrite -q > /dev/null
   "$PYTHON" - "$OUT/report.json" <<'PY'
@@ -30,7 +37,8 @@ t = r["timings"]
 straight = [c for c in r["constraints"] if c["type"] == "straight"]
 print(f"  vertices {r['mesh']['vertices']}, iterations {r['iterations']} ({r['termination']}); "
       f"triangulate {t['triangulate_seconds']:.3f} s, solve {t['solve_seconds']:.3f} s, "
-      f"render {t['render_seconds']:.3f} s, total {t['total_seconds']:.3f} s; "
+      f"render {t['render_seconds']:.3f} s, total {t['total_seconds']:.3f} s (Gauss-Newton "
+      f"{r['seconds']:.3f} s of the solve); "
       f"worst line rms {max(c['rms_deviation_px'] for c in straight):.3f} px, "
       f"max {max(c['max_deviation_px'] for c in straight):.3f} px")
 PY

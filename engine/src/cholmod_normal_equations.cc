@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 namespace formwork {
 namespace internal {
@@ -45,6 +46,37 @@ class ScopedBlasThreads {
   }
   ScopedBlasThreads(const ScopedBlasThreads&) = delete;
   ScopedBlasThreads& operator=(const ScopedBlasThreads&) = delete;
+
+ private:
+  void (*set_)(int) = nullptr;
+  int previous_ = 0;
+};
+
+// OpenMP inside CHOLMOD: its supernodal factorization runs some loops (scattering A into the
+// supernodes) as parallel regions of a compile-time CHOLMOD_OMP_NUM_THREADS = 4 threads, more
+// than the machine's cores, whose barriers then spin against the BLAS and the evaluator. For a
+// small factorization this makes the regions inactive (one thread) by limiting the calling
+// thread's active parallel levels to 0, and restores the limit afterwards. Looked up at run
+// time like the BLAS setting: without libgomp nothing is changed.
+class ScopedSerialOpenMp {
+ public:
+  explicit ScopedSerialOpenMp(bool serial) {
+    using SetLevels = void (*)(int);
+    using GetLevels = int (*)();
+    static const SetLevels set_levels =
+        reinterpret_cast<SetLevels>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+    static const GetLevels get_levels =
+        reinterpret_cast<GetLevels>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+    if (!serial || set_levels == nullptr || get_levels == nullptr) return;
+    set_ = set_levels;
+    previous_ = get_levels();
+    set_(0);
+  }
+  ~ScopedSerialOpenMp() {
+    if (set_ != nullptr) set_(previous_);
+  }
+  ScopedSerialOpenMp(const ScopedSerialOpenMp&) = delete;
+  ScopedSerialOpenMp& operator=(const ScopedSerialOpenMp&) = delete;
 
  private:
   void (*set_)(int) = nullptr;
@@ -168,7 +200,13 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
   jtj.sorted = 1;
   jtj.packed = 1;
 
-  const ScopedBlasThreads blas_threads(num_threads_);
+  // The BLAS and OpenMP threads follow the factorization's size, known after the analysis.
+  std::optional<ScopedBlasThreads> blas_threads;
+  std::optional<ScopedSerialOpenMp> serial_openmp;
+  if (factor_ != nullptr) {
+    blas_threads.emplace(BlasThreads());
+    serial_openmp.emplace(BlasThreads() == 1);
+  }
   const int num_blocks = block_starts_.empty() ? n : static_cast<int>(block_starts_.size()) - 1;
   // The reuse policy counts work, not wall time, so that a solve is deterministic whatever the
   // load: one CG iteration (two triangular solves through L and one product with J^T J) is
@@ -219,6 +257,8 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
     ++symbolic_factorizations_;
     factorization_flops_ = common_.fl;
     lnz_ = common_.lnz;
+    blas_threads.emplace(BlasThreads());
+    serial_openmp.emplace(BlasThreads() == 1);
     if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
       std::fprintf(stderr, "cholmod: n %d nnz(upper) %zu lnz %.0f flops %.3g ordering %d analysis %.3f s\n", n,
                    row_indices_.size(), common_.lnz, common_.fl, factor_->ordering,
@@ -292,6 +332,16 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
   result.factor_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+int CholmodNormalEquations::BlasThreads() const {
+  // OpenBLAS's idle worker threads keep polling (sched_yield) for a while after every
+  // multi-threaded call, so with two cores each factorization leaves a core busy during the
+  // next evaluation, whose threads then share one core. The supernodes of a small or planar
+  // problem are too small for the BLAS threads to pay that back (fisheye image case, 20k
+  // unknowns and 1.1e8 flops per factorization: 2.0 s of system time from the polling over
+  // 9 steps, against 0.1 s with one thread, for the same iterates).
+  return factorization_flops_ < kMinFlopsForBlasThreads ? 1 : num_threads_;
 }
 
 void CholmodNormalEquations::Multiply(const double* values, const double* x, double* y) const {

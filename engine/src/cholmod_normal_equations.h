@@ -17,7 +17,8 @@ namespace internal {
 
 class CholmodNormalEquations {
  public:
-  /// `num_threads` is what the BLAS under CHOLMOD may use during factorizations (OpenBLAS).
+  /// `num_threads` is what the BLAS under CHOLMOD may use during factorizations (OpenBLAS) of
+  /// at least kMinFlopsForBlasThreads; smaller ones use one.
   explicit CholmodNormalEquations(int num_threads = 2);
   ~CholmodNormalEquations();
   CholmodNormalEquations(const CholmodNormalEquations&) = delete;
@@ -80,7 +81,12 @@ class CholmodNormalEquations {
   /// Below this many parameter blocks CHOLMOD's default ordering (AMD) is used.
   static constexpr int kMinBlocksForMetis = 2000;
 
+  /// Factorizations estimated below this many flops run the BLAS on one thread.
+  static constexpr double kMinFlopsForBlasThreads = 1e9;
+
   cholmod_factor* Analyze(cholmod_sparse* jtj);
+  // The BLAS threads for this factorization's size (factorization_flops_ must be set).
+  int BlasThreads() const;
   // Preconditioned CG on the caller's values; false if it did not converge.
   bool SolveByReuse(const double* values, const double* rhs, double* solution,
                     int max_iterations, Result* result);

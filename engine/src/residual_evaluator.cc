@@ -34,6 +34,21 @@ bool AllFinite(const double* v, int n) {
   return true;
 }
 
+// Checks v[0, n) like AllFinite and ORs into `nonzero` whether any entry is not zero.
+bool AllFiniteNoteNonzero(const double* v, int n, bool* nonzero) {
+  bool any = false;
+  for (int k = 0; k < n; ++k) {
+    if (!std::isfinite(v[k])) return false;
+    any = any || v[k] != 0.0;
+  }
+  *nonzero = *nonzero || any;
+  return true;
+}
+
+// The assembly time is measured on one residual block in kTimingStride (and scaled up): two
+// clock readings per block cost about as much as assembling a small one.
+constexpr int kTimingStride = 16;
+
 // Ceres' loss-function correction (the Triggs correction, as in ceres/internal/corrector.cc):
 // with rho = (rho(s), rho'(s), rho''(s)) at s = |r|^2 the robustified problem is a least-squares
 // problem in r~ = scaling r and J~ = sqrt(rho') (I - alpha/s r r^T) J, so that the same
@@ -97,6 +112,25 @@ inline void AddGram(int rows, int ta, int tb, const double* a, const double* b, 
     }
     return;
   }
+  if (ta == 2 && tb == 2) {
+    // Planar vertex positions (two tangent coordinates), unrolled likewise; the same order of
+    // summation as the general loop below.
+    double g00 = 0, g01 = 0, g10 = 0, g11 = 0;
+    for (int r = 0; r < rows; ++r) {
+      const double* ar = a + 2 * r;
+      const double* br = b + 2 * r;
+      g00 += ar[0] * br[0];
+      g01 += ar[0] * br[1];
+      g10 += ar[1] * br[0];
+      g11 += ar[1] * br[1];
+    }
+    out[offsets[0]] += g00;
+    double* column = out + offsets[1];
+    column[0] += g01;
+    column[1] += g11;
+    if (!upper) out[offsets[0] + 1] += g10;
+    return;
+  }
   for (int q = 0; q < tb; ++q) {
     double* column = out + offsets[q];
     const int last = upper ? q : ta - 1;
@@ -127,16 +161,18 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
     double* values = free_blocks[k];
     free_index.emplace(values, k);
     block_column[k] = num_columns_;
-    block_tangent[k] = problem.ParameterBlockTangentSize(values);
+    block_tangent[k] = free.block_tangent_size(static_cast<size_t>(k));
     num_columns_ += block_tangent[k];
-    manifolds_[k] = problem.GetManifold(values);
+    manifolds_[k] = free.block_manifold(static_cast<size_t>(k));
     if (manifolds_[k] != nullptr) {
       any_manifold_ = true;
       plus_jacobian_offsets_[k] = plus_size;
-      plus_size += problem.ParameterBlockSize(values) * block_tangent[k];
+      plus_size += free.block_size(static_cast<size_t>(k)) * block_tangent[k];
     }
   }
   plus_jacobians_.assign(static_cast<size_t>(plus_size), 0.0);
+  plus_selection_.assign(static_cast<size_t>(plus_size), -1);
+  plus_is_selection_.assign(free_blocks.size(), 0);
   block_starts_ = block_column;
   block_starts_.push_back(num_columns_);
 
@@ -158,10 +194,14 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
     block.num_parameters = static_cast<int>(block_parameters.size());
     block_free.clear();
     int tangent_total = 0;
-    for (double* values : block_parameters) {
+    // The cost function's sizes are the blocks' (Ceres checks that when the block is added),
+    // and reading them avoids a lookup in the problem's parameter map per parameter.
+    const std::vector<int32_t>& sizes = block.cost->parameter_block_sizes();
+    for (size_t i = 0; i < block_parameters.size(); ++i) {
+      double* values = block_parameters[i];
       ParameterRef ref;
       ref.values = values;
-      ref.ambient_size = problem.ParameterBlockSize(values);
+      ref.ambient_size = sizes[i];
       const auto found = free_index.find(values);
       if (found == free_index.end()) {
         ref.tangent_size = 0;
@@ -346,7 +386,24 @@ void ResidualEvaluator::UpdatePlusJacobians() {
   const std::vector<double*>& blocks = free_.blocks();
   for (size_t k = 0; k < blocks.size(); ++k) {
     if (manifolds_[k] == nullptr) continue;
-    manifolds_[k]->PlusJacobian(blocks[k], plus_jacobians_.data() + plus_jacobian_offsets_[k]);
+    double* plus = plus_jacobians_.data() + plus_jacobian_offsets_[k];
+    manifolds_[k]->PlusJacobian(blocks[k], plus);
+    const int ambient = free_.block_size(k), tangent = free_.block_tangent_size(k);
+    bool selection = true;
+    for (int c = 0; c < tangent && selection; ++c) {
+      int picked = -1;
+      for (int a = 0; a < ambient && selection; ++a) {
+        const double v = plus[a * tangent + c];
+        if (v == 1.0 && picked < 0) {
+          picked = a;
+        } else if (v != 0.0) {
+          selection = false;
+        }
+      }
+      selection = selection && picked >= 0;
+      plus_selection_[static_cast<size_t>(plus_jacobian_offsets_[k] + c)] = picked;
+    }
+    plus_is_selection_[k] = selection ? 1 : 0;
   }
 }
 
@@ -391,19 +448,47 @@ void ResidualEvaluator::Run(int begin, int end, bool normal, Workspace* ws) {
     energy += rho[0];
     if (!normal) continue;
 
-    const auto assemble_start = Clock::now();
+    const bool timed = (b - begin) % kTimingStride == 0;
+    Clock::time_point assemble_start;
+    if (timed) assemble_start = Clock::now();
+    // A block whose Jacobian is exactly zero (e.g. a constraint that only vetoes points, like
+    // the orientation guard of planar deformation) adds nothing to J^T f or J^T J: skipped,
+    // which leaves the sums bit for bit as they were.
+    bool nonzero = false;
+    bool finite = true;
+    for (int i = 0; i < block.num_parameters && finite; ++i) {
+      if (refs[i].tangent_size == 0) continue;
+      finite = AllFiniteNoteNonzero(ws->jacobians[i], m * refs[i].ambient_size, &nonzero);
+    }
+    if (!finite) {
+      ws->ok = false;
+      break;
+    }
+    if (!nonzero) {
+      if (timed) assemble += kTimingStride * std::chrono::duration<double>(Clock::now() - assemble_start).count();
+      continue;
+    }
     // Tangent Jacobians: the cost function's own where there is no manifold, else times the
     // manifold's Plus Jacobian.
-    bool finite = true;
     for (int i = 0; i < block.num_parameters; ++i) {
       const ParameterRef& ref = refs[i];
       if (ref.tangent_size == 0) continue;
-      finite = finite && AllFinite(ws->jacobians[i], m * ref.ambient_size);
       const ceres::Manifold* manifold = manifolds_[static_cast<size_t>(ref.free_index)];
       if (manifold != nullptr) {
-        const double* plus =
-            plus_jacobians_.data() + plus_jacobian_offsets_[static_cast<size_t>(ref.free_index)];
+        const size_t k = static_cast<size_t>(ref.free_index);
+        const double* plus = plus_jacobians_.data() + plus_jacobian_offsets_[k];
         const double* a = ws->jacobians[i];
+        if (plus_is_selection_[k]) {
+          const int* picked = plus_selection_.data() + plus_jacobian_offsets_[k];
+          for (int r = 0; r < m; ++r) {
+            for (int c = 0; c < ref.tangent_size; ++c) {
+              tangent[r * ref.tangent_size + c] = a[r * ref.ambient_size + picked[c]];
+            }
+          }
+          ws->jacobians[i] = tangent;
+          tangent += static_cast<size_t>(m) * ref.tangent_size;
+          continue;
+        }
         for (int r = 0; r < m; ++r) {
           for (int c = 0; c < ref.tangent_size; ++c) {
             double sum = 0.0;
@@ -416,10 +501,6 @@ void ResidualEvaluator::Run(int begin, int end, bool normal, Workspace* ws) {
         ws->jacobians[i] = tangent;
         tangent += static_cast<size_t>(m) * ref.tangent_size;
       }
-    }
-    if (!finite) {
-      ws->ok = false;
-      break;
     }
     if (block.loss != nullptr) {
       const Corrector corrector(sq_norm, rho);
@@ -457,7 +538,7 @@ void ResidualEvaluator::Run(int begin, int end, bool normal, Workspace* ws) {
         }
       }
     }
-    assemble += std::chrono::duration<double>(Clock::now() - assemble_start).count();
+    if (timed) assemble += kTimingStride * std::chrono::duration<double>(Clock::now() - assemble_start).count();
   }
   ws->energy = energy;
   ws->assemble_seconds = assemble;

@@ -132,6 +132,12 @@ class ResidualEvaluator {
   std::vector<const ceres::Manifold*> manifolds_;  // per free block, null if none
   std::vector<int> plus_jacobian_offsets_;         // per free block, into plus_jacobians_
   std::vector<double> plus_jacobians_;
+  // Per free block with a Manifold, whether its Plus Jacobian at the current point just picks
+  // ambient coordinates (a SubsetManifold: each column one 1, the rest 0); then, at
+  // plus_jacobian_offsets_ (one per tangent column), the ambient coordinate each column picks,
+  // so that the tangent Jacobian is a copy of columns rather than a product.
+  std::vector<char> plus_is_selection_;
+  std::vector<int> plus_selection_;
   bool any_manifold_ = false;
 
   std::vector<int> thread_ranges_;  // num_threads + 1 block indices

@@ -225,7 +225,13 @@ void ValidateSolverOptions(const SolverOptions& options) {
 SolverSummary Solve(ceres::Problem& problem, const SolverOptions& options,
                     const std::vector<NamedResidualGroup>& groups) {
   Validate(problem, options, groups);
-  if (internal::FreeParameters(problem).blocks().empty()) {
+  // Only whether some block is free: FreeParameters would also read every bound, and the
+  // minimizer builds its own.
+  std::vector<double*> blocks;
+  problem.GetParameterBlocks(&blocks);
+  const bool any_free = std::any_of(blocks.begin(), blocks.end(),
+                                    [&](double* b) { return !problem.IsParameterBlockConstant(b); });
+  if (!any_free) {
     return SolveWithoutFreeParameters(problem, options, groups);
   }
   switch (options.minimizer) {

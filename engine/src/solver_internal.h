@@ -24,6 +24,11 @@ class FreeParameters {
   explicit FreeParameters(const ceres::Problem& problem);
 
   const std::vector<double*>& blocks() const { return pointers_; }
+  /// Ambient and tangent size and Manifold (null if none) of blocks()[k], as the problem has
+  /// them (asking the problem again costs a map lookup per call).
+  int block_size(size_t k) const { return blocks_[k].size; }
+  int block_tangent_size(size_t k) const { return blocks_[k].tangent_size; }
+  const ceres::Manifold* block_manifold(size_t k) const { return blocks_[k].manifold; }
   int ambient_size() const { return ambient_size_; }
   int tangent_size() const { return tangent_size_; }
 

@@ -3,9 +3,12 @@
 // in one step, thesis 2.2.1), Rosenbrock and an exponential fit (both minimizers), constant and
 // manifold parameter blocks, per-group energies, the reuse of CHOLMOD's symbolic analysis, and
 // Gauss-Newton's own evaluator against Ceres' Jacobian (loss functions, manifolds).
+#include <ceres/sized_cost_function.h>
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -492,6 +495,91 @@ TEST(GaussNewton, LargeProblemGivesTheSameStepsOnOneAndTwoThreads) {
     EXPECT_EQ(a.regularization, 0.0);
   }
   EXPECT_LT(summaries[0].final_cost, 0.5 * summaries[0].initial_cost);
+}
+
+// A residual block that is always 0 with a zero Jacobian (like the orientation guard of
+// planar deformation) contributes nothing to J^T f or J^T J; the evaluator skips its assembly,
+// so adding such blocks must leave every iterate bit for bit as it was (one thread: the same
+// summation order).
+class ZeroVeto final : public ceres::SizedCostFunction<1, 3, 3> {
+ public:
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    residuals[0] = 0.0 * (parameters[0][0] - parameters[1][0]);
+    if (jacobians != nullptr) {
+      for (int i = 0; i < 2; ++i) {
+        if (jacobians[i] != nullptr) std::fill(jacobians[i], jacobians[i] + 3, 0.0);
+      }
+    }
+    return true;
+  }
+};
+
+TEST(GaussNewton, ZeroJacobianBlocksLeaveTheIteratesUnchanged) {
+  std::vector<SolverSummary> summaries;
+  std::vector<std::vector<double>> solutions;
+  for (bool vetoes : {false, true}) {
+    SpringLattice lattice(14, 12, 2, 0.8, 0.5, 0.35);
+    if (vetoes) {
+      for (int v = 0; v + 1 < lattice.num_vertices; v += 2) {
+        lattice.problem.AddResidualBlock(new ZeroVeto, nullptr, &lattice.positions[3 * v],
+                                         &lattice.positions[3 * v + 3]);
+      }
+    }
+    SolverOptions options;
+    options.max_iterations = 5;
+    options.num_threads = 1;
+    summaries.push_back(formwork::Solve(lattice.problem, options));
+    solutions.push_back(lattice.positions);
+    Print(vetoes ? "lattice with zero blocks" : "lattice", summaries.back());
+  }
+  ASSERT_EQ(summaries[0].iterations_report.size(), summaries[1].iterations_report.size());
+  ASSERT_GE(summaries[0].iterations, 2);
+  for (size_t i = 0; i < summaries[0].iterations_report.size(); ++i) {
+    EXPECT_EQ(summaries[0].iterations_report[i].cost, summaries[1].iterations_report[i].cost) << "iteration " << i;
+    EXPECT_EQ(summaries[0].iterations_report[i].step_size, summaries[1].iterations_report[i].step_size);
+  }
+  EXPECT_EQ(solutions[0], solutions[1]);
+  EXPECT_LT(summaries[0].final_cost, 0.5 * summaries[0].initial_cost);
+}
+
+// CHOLMOD's factorizations of small problems run the BLAS on one thread and CHOLMOD's OpenMP
+// regions serially (cholmod_normal_equations.cc); both are process-wide or thread-wide
+// settings, so the caller's values must be back after every step and after the solve.
+TEST(GaussNewton, SolveRestoresTheBlasAndOpenMpThreadSettings) {
+  using SetInt = void (*)(int);
+  using GetInt = int (*)();
+  const auto set_blas = reinterpret_cast<SetInt>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  const auto get_blas = reinterpret_cast<GetInt>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  const auto set_levels = reinterpret_cast<SetInt>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+  const auto get_levels = reinterpret_cast<GetInt>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+  if (set_blas == nullptr || get_blas == nullptr || set_levels == nullptr || get_levels == nullptr) {
+    GTEST_SKIP() << "the BLAS is not OpenBLAS or OpenMP is not loaded";
+  }
+  const int blas_before = get_blas();
+  const int levels_before = get_levels();
+  set_blas(2);
+  set_levels(3);
+  SpringLattice lattice(26, 26, 3, 0.8, 0.5, 0.35);
+  SolverOptions options;
+  options.max_iterations = 3;
+  options.num_threads = 2;
+  std::vector<std::pair<int, int>> seen;
+  options.callback = [&](const formwork::IterationReport&) {
+    seen.emplace_back(get_blas(), get_levels());
+    return true;
+  };
+  const SolverSummary summary = formwork::Solve(lattice.problem, options);
+  Print("settings restored", summary);
+  EXPECT_GE(summary.numeric_factorizations, 1);
+  EXPECT_EQ(get_blas(), 2);
+  EXPECT_EQ(get_levels(), 3);
+  ASSERT_GE(seen.size(), 2u);
+  for (const auto& s : seen) {
+    EXPECT_EQ(s.first, 2);
+    EXPECT_EQ(s.second, 3);
+  }
+  set_blas(blas_before);
+  set_levels(levels_before);
 }
 
 }  // namespace
