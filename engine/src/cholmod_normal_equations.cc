@@ -55,9 +55,10 @@ class ScopedBlasThreads {
 // OpenMP inside CHOLMOD: its supernodal factorization runs some loops (scattering A into the
 // supernodes) as parallel regions of a compile-time CHOLMOD_OMP_NUM_THREADS = 4 threads, more
 // than the machine's cores, whose barriers then spin against the BLAS and the evaluator. For a
-// small factorization this makes the regions inactive (one thread) by limiting the calling
-// thread's active parallel levels to 0, and restores the limit afterwards. Looked up at run
-// time like the BLAS setting: without libgomp nothing is changed.
+// small factorization this makes the regions inactive (one thread) by setting the limit of
+// active parallel levels to 0, and restores the limit afterwards. Like the BLAS setting it is
+// process-wide (libgomp keeps one limit), and looked up at run time: without libgomp nothing
+// is changed.
 class ScopedSerialOpenMp {
  public:
   explicit ScopedSerialOpenMp(bool serial) {

@@ -543,8 +543,8 @@ TEST(GaussNewton, ZeroJacobianBlocksLeaveTheIteratesUnchanged) {
 }
 
 // CHOLMOD's factorizations of small problems run the BLAS on one thread and CHOLMOD's OpenMP
-// regions serially (cholmod_normal_equations.cc); both are process-wide or thread-wide
-// settings, so the caller's values must be back after every step and after the solve.
+// regions serially (cholmod_normal_equations.cc); both are process-wide settings, so the
+// caller's values must be back after every step and after the solve.
 TEST(GaussNewton, SolveRestoresTheBlasAndOpenMpThreadSettings) {
   using SetInt = void (*)(int);
   using GetInt = int (*)();
