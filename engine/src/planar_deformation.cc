@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -59,11 +60,14 @@ void ConstrainToPlane(const Mesh& reference, double* positions, ceres::Problem& 
                                         "has z = {} and vertex 0 z = {}", v, p(v, 2), z));
     }
   }
+  // Per vertex, once: in the problem, and free. (Asked per face corner below, these are map
+  // lookups in the problem: six per face.)
+  std::vector<char> present(static_cast<size_t>(num_vertices), 0), free(present.size(), 0);
   for (int v = 0; v < num_vertices; ++v) {
     double* block = positions + 3 * v;
-    if (problem.HasParameterBlock(block) && !problem.IsParameterBlockConstant(block)) {
-      problem.SetManifold(block, new ceres::SubsetManifold(3, {2}));
-    }
+    present[v] = problem.HasParameterBlock(block) ? 1 : 0;
+    free[v] = present[v] && !problem.IsParameterBlockConstant(block) ? 1 : 0;
+    if (free[v]) problem.SetManifold(block, new ceres::SubsetManifold(3, {2}));
   }
   for (int f = 0; f < faces.rows(); ++f) {
     const int a = faces(f, 0), b = faces(f, 1), c = faces(f, 2);
@@ -74,12 +78,9 @@ void ConstrainToPlane(const Mesh& reference, double* positions, ceres::Problem& 
     double* blocks[3] = {positions + 3 * a, positions + 3 * b, positions + 3 * c};
     // A vertex no energy uses is not in the problem and never moves; adding it here would give
     // it a zero column in J. Faces with all three vertices constant cannot flip.
-    bool present = true, free = false;
-    for (double* block : blocks) {
-      present = present && problem.HasParameterBlock(block);
-      free = free || (problem.HasParameterBlock(block) && !problem.IsParameterBlockConstant(block));
-    }
-    if (!present || !free) continue;
+    const bool all_present = present[a] && present[b] && present[c];
+    const bool any_free = free[a] || free[b] || free[c];
+    if (!all_present || !any_free) continue;
     problem.AddResidualBlock(new OrientationGuard(area > 0 ? 1.0 : -1.0), nullptr, blocks[0], blocks[1], blocks[2]);
   }
 }
