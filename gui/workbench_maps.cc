@@ -1,15 +1,21 @@
 // SPDX-License-Identifier: MIT
 #include "workbench_maps.h"
 
+#include <algorithm>
+#include <cstring>
 #include <string>
 
+#include "formwork/deformation.h"
+#include "formwork/deformation_setup.h"
 #include "formwork/error.h"
+#include "formwork/plugin_loader.h"
 #include "workbench_document.h"
 
 namespace formwork_gui {
 namespace {
 
 const char kFieldPrefix[] = "field:";
+const char kEnergyPrefix[] = "energy:";
 
 bool HasResultPositions(const formwork::Session& session) {
   return session.result && session.result->positions.rows() > 0;
@@ -33,6 +39,13 @@ std::vector<MapInfo> WorkbenchMaps::Available() const {
   if (session.kind == formwork::SessionKind::kMesh && HasResultPositions(session)) {
     maps.push_back({"kappa1_change", QObject::tr("kappa1 change (result - source)")});
     maps.push_back({"kappa2_change", QObject::tr("kappa2 change (result - source)")});
+    maps.push_back({"energy", QObject::tr("Energy per face (all terms)")});
+    if (result_energies_) {
+      for (const std::string& term : result_energies_->terms) {
+        maps.push_back({QString::fromStdString(kEnergyPrefix + term),
+                        QObject::tr("Energy per face: %1").arg(QString::fromStdString(term))});
+      }
+    }
   }
   if (HasVertexField(session, "target_kappa1") && HasVertexField(session, "target_kappa2")) {
     maps.push_back({"kappa1_error", QObject::tr("kappa1 achieved - target")});
@@ -49,6 +62,8 @@ std::vector<MapInfo> WorkbenchMaps::Available() const {
 void WorkbenchMaps::Invalidate() {
   shown_curvature_.reset();
   source_curvature_.reset();
+  result_energies_.reset();
+  energy_inputs_.reset();
 }
 
 const formwork::CurvatureField& WorkbenchMaps::ShownCurvature() {
@@ -63,12 +78,54 @@ const formwork::CurvatureField& WorkbenchMaps::SourceCurvature() {
   return *source_curvature_;
 }
 
+WorkbenchMaps::EnergyInputs WorkbenchMaps::EnergyInputsNow() const {
+  const formwork::Session& session = document_->session();
+  EnergyInputs inputs;
+  inputs.setup = session.setup;
+  const auto weights = session.fields.find("adaptive_weights");
+  if (weights != session.fields.end() && weights->second.domain == "vertex") inputs.weights = weights->second.values;
+  if (session.result) inputs.positions = session.result->positions;
+  return inputs;
+}
+
+const formwork::FaceEnergies& WorkbenchMaps::ResultEnergies() {
+  EnergyInputs inputs = EnergyInputsNow();
+  if (!energy_inputs_ || !(*energy_inputs_ == inputs)) result_energies_.reset();
+  if (!result_energies_) {
+    energy_inputs_.reset();
+    // The solve's own setup, as SolveSession builds it: the constraints document read by the
+    // constraints-file parser, with the painted adaptive weights.
+    const formwork::Session& session = document_->session();
+    const formwork::Mesh& source = document_->source_mesh();
+    const std::string where = "session";
+    formwork::DeformationSetup setup = formwork::ParseDeformationSetup(session.setup, source, where + ": setup");
+    const auto weights = session.fields.find("adaptive_weights");
+    if (weights != session.fields.end() && weights->second.domain == "vertex") {
+      setup.weights.vertex_weights = weights->second.values;
+    }
+    result_energies_ = formwork::DeformationFaceEnergies(source, setup, session.result->positions,
+                                                         formwork::GlobalPluginRegistry());
+    energy_inputs_ = std::move(inputs);
+  }
+  return *result_energies_;
+}
+
 MapValues WorkbenchMaps::Compute(const QString& id) {
   bool known = false;
   for (const MapInfo& info : Available()) {
     if (info.id == id) {
       known = true;
       break;
+    }
+  }
+  // A term's map is known once the energies are computed; asking for it computes them.
+  if (!known && id.startsWith(kEnergyPrefix)) {
+    const std::vector<MapInfo> maps = Available();
+    const bool energy = std::any_of(maps.begin(), maps.end(), [](const MapInfo& m) { return m.id == "energy"; });
+    if (energy) {
+      const std::vector<std::string>& terms = ResultEnergies().terms;
+      known = std::find(terms.begin(), terms.end(), id.mid(static_cast<int>(std::strlen(kEnergyPrefix))).toStdString()) !=
+              terms.end();
     }
   }
   if (!known) {
@@ -105,6 +162,20 @@ MapValues WorkbenchMaps::Compute(const QString& id) {
   } else if (id == "kappa2_error") {
     map.label = QStringLiteral("kappa2 - target");
     map.values = ShownCurvature().kappa2 - session.fields.at("target_kappa2").values;
+  } else if (id == "energy" || id.startsWith(kEnergyPrefix)) {
+    const formwork::FaceEnergies& energies = ResultEnergies();
+    map.domain = MapDomain::kFace;
+    map.symmetric = false;
+    map.scale = ColorScale::kSequential;
+    if (id == "energy") {
+      map.label = QStringLiteral("F per face");
+      map.values = energies.Total();
+    } else {
+      const std::string term = id.mid(static_cast<int>(std::strlen(kEnergyPrefix))).toStdString();
+      const auto column = std::find(energies.terms.begin(), energies.terms.end(), term) - energies.terms.begin();
+      map.label = QString::fromStdString(term);
+      map.values = energies.values.col(static_cast<Eigen::Index>(column));
+    }
   } else {
     const std::string name = id.mid(static_cast<int>(std::string(kFieldPrefix).size())).toStdString();
     map.label = QString::fromStdString(name);

@@ -309,6 +309,27 @@ foreach(_png IN LISTS _workbench_pngs)
     FIXTURES_REQUIRED gui_workbench_png TIMEOUT 60)
 endforeach()
 
+# The energy-per-face map of a solved session (gui_maps_test.cc), with its screenshot checked.
+set(_maps_shots ${CMAKE_CURRENT_BINARY_DIR}/maps_shots)
+file(MAKE_DIRECTORY ${_maps_shots})
+add_executable(gui_maps_test gui_maps_test.cc)
+target_link_libraries(gui_maps_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
+target_compile_definitions(gui_maps_test PRIVATE FORMWORK_GUI_MAPS_SHOT_DIR="${_maps_shots}")
+set_target_properties(gui_maps_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+vtk_module_autoinit(TARGETS gui_maps_test MODULES ${_vtk_modules})
+add_dependencies(gui_maps_test energy_conformal energy_areal energy_position energy_area)
+add_test(NAME gui.maps.clean COMMAND ${CMAKE_COMMAND} -E rm -f maps_energy.png WORKING_DIRECTORY ${_maps_shots})
+add_test(NAME gui.maps
+         COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                 $<TARGET_FILE:gui_maps_test> --gtest_color=no)
+add_test(NAME gui.maps.check.maps_energy.png
+         COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_maps_shots}/maps_energy.png
+                 --size 640x480 --min-colours 50 --min-mesh-fraction 0.05)
+set_tests_properties(gui.maps.clean PROPERTIES FIXTURES_SETUP gui_maps_clean)
+set_tests_properties(gui.maps PROPERTIES FIXTURES_REQUIRED gui_maps_clean FIXTURES_SETUP gui_maps_png
+  TIMEOUT 300 RESOURCE_LOCK xvfb ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+set_tests_properties(gui.maps.check.maps_energy.png PROPERTIES FIXTURES_REQUIRED gui_maps_png TIMEOUT 60)
+
 # The CI screenshot with a map: kappa1 and its legend on bunny00 from the command line.
 set(_map_png ${CMAKE_CURRENT_BINARY_DIR}/bunny00_kappa1.png)
 add_test(NAME gui.screenshot.map.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_map_png})
