@@ -255,7 +255,11 @@ void ImageModeDock::OnFieldChanged(const QString& name) {
 
 void ImageModeDock::OnResultChanged() {
   const auto& result = document_.session().result;
-  if (active() && result && result->positions.rows() == document_.source_mesh().num_vertices()) {
+  if (active() && result && last_result_ && last_positions_.rows() == result->positions.rows() &&
+      last_positions_ == result->positions) {
+    // The result this dock just solved: shown on the solve's own triangulation.
+    view_->SetDeformedMesh(last_result_->mesh.mesh, last_result_->deformed);
+  } else if (active() && result && result->positions.rows() == document_.source_mesh().num_vertices()) {
     view_->SetDeformed(result->positions);
   } else {
     view_->SetDeformed(std::nullopt);

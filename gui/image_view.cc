@@ -20,6 +20,7 @@
 #include <vtkRenderWindowInteractor.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "image_result.h"
 #include "mesh_to_vtk.h"
 #include "tools/view_picking.h"
 #include "trackball_style.h"
@@ -119,6 +120,38 @@ void SetupOverlayActor(vtkActor* actor, double width) {
   actor->PickableOff();
 }
 
+// The overlay of `setup`'s constraints, each point passed through `place`.
+template <typename Place>
+vtkSmartPointer<vtkPolyData> ConstraintOverlay(const nlohmann::json& setup, int selected, bool targets, Place place) {
+  OverlayBuilder builder;
+  const nlohmann::json empty = nlohmann::json::array();
+  const nlohmann::json& list = setup.is_object() && setup.contains("constraints") ? setup["constraints"] : empty;
+  for (size_t k = 0; k < list.size(); ++k) {
+    const nlohmann::json& c = list[k];
+    if (!c.is_object() || !c.contains("type") || !c["type"].is_string()) continue;
+    const std::string type = c["type"].get<std::string>();
+    Rgb colour = ColourOf(type);
+    if (static_cast<int>(k) == selected) colour = {255, 0, 255};
+    if (type == "pin") {
+      const std::vector<Eigen::Vector2d> points = place(PointList(c.value("points", nlohmann::json())));
+      const std::vector<Eigen::Vector2d> to = targets ? PointList(c.value("to", nlohmann::json()))
+                                                      : std::vector<Eigen::Vector2d>();
+      for (size_t j = 0; j < points.size(); ++j) {
+        if (j < to.size()) {
+          builder.Curve({points[j], to[j]}, false, colour);
+        } else {
+          builder.Vertex(builder.Point(points[j]), colour);
+        }
+      }
+    } else if (c.contains("polyline")) {
+      builder.Curve(place(PointList(c["polyline"])), false, colour);
+    } else if (c.contains("polygon")) {
+      builder.Curve(place(PointList(c["polygon"])), true, colour);
+    }
+  }
+  return builder.Build();
+}
+
 }  // namespace
 
 ImageView::ImageView(QWidget* parent) : MeshView(parent) {
@@ -152,6 +185,9 @@ ImageView::ImageView(QWidget* parent) : MeshView(parent) {
   after_actor_->GetProperty()->SetSpecular(0.0);
   after_actor_->VisibilityOff();
   after_renderer_->AddActor(after_actor_);
+  SetupOverlayActor(after_overlay_actor_, 3.0);
+  after_overlay_actor_->VisibilityOff();
+  after_renderer_->AddActor(after_overlay_actor_);
   after_renderer_->SetActiveCamera(renderer()->GetActiveCamera());
   after_renderer_->SetBackground(renderer()->GetBackground());
   after_renderer_->SetBackground2(renderer()->GetBackground2());
@@ -162,6 +198,8 @@ void ImageView::SetPhoto(const formwork::Image& photo, const formwork::Mesh& res
   photo_width_ = photo.width;
   photo_height_ = photo.height;
   SetMesh(rest, /*reset_camera=*/false);
+  rest_mesh_ = rest;
+  setup_ = nlohmann::json::object();
 
   // The pixels as they are: texture row j is photo row j, so t = y / height maps the photo
   // upright onto a y-down mesh without flipping anything.
@@ -209,34 +247,37 @@ std::optional<Eigen::Vector2d> ImageView::ImagePoint(QPointF position) {
 }
 
 void ImageView::SetConstraints(const nlohmann::json& setup, int selected) {
-  OverlayBuilder builder;
-  const nlohmann::json empty = nlohmann::json::array();
-  const nlohmann::json& list = setup.is_object() && setup.contains("constraints") ? setup["constraints"] : empty;
-  for (size_t k = 0; k < list.size(); ++k) {
-    const nlohmann::json& c = list[k];
-    if (!c.is_object() || !c.contains("type") || !c["type"].is_string()) continue;
-    const std::string type = c["type"].get<std::string>();
-    Rgb colour = ColourOf(type);
-    if (static_cast<int>(k) == selected) colour = {255, 0, 255};
-    if (type == "pin") {
-      const std::vector<Eigen::Vector2d> points = PointList(c.value("points", nlohmann::json()));
-      const std::vector<Eigen::Vector2d> to = PointList(c.value("to", nlohmann::json()));
-      for (size_t j = 0; j < points.size(); ++j) {
-        if (j < to.size()) {
-          builder.Curve({points[j], to[j]}, false, colour);
-        } else {
-          builder.Vertex(builder.Point(points[j]), colour);
-        }
-      }
-    } else if (c.contains("polyline")) {
-      builder.Curve(PointList(c["polyline"]), false, colour);
-    } else if (c.contains("polygon")) {
-      builder.Curve(PointList(c["polygon"]), true, colour);
-    }
-  }
-  overlay_actor_->GetMapper()->SetInputDataObject(builder.Build());
-  overlay_actor_->SetVisibility(list.empty() ? 0 : 1);
+  setup_ = setup;
+  selected_ = selected;
+  const bool any = setup.is_object() && setup.contains("constraints") && setup["constraints"].is_array() &&
+                   !setup["constraints"].empty();
+  overlay_actor_->GetMapper()->SetInputDataObject(
+      ConstraintOverlay(setup, selected, true, [](std::vector<Eigen::Vector2d> p) { return p; }));
+  overlay_actor_->SetVisibility(any ? 1 : 0);
+  UpdateAfterOverlay();
   Redraw();
+}
+
+void ImageView::UpdateAfterOverlay() {
+  const bool any = setup_.is_object() && setup_.contains("constraints") && setup_["constraints"].is_array() &&
+                   !setup_["constraints"].empty();
+  if (!deformed_ || !any) {
+    after_overlay_actor_->VisibilityOff();
+    return;
+  }
+  // Where the deformation took each drawn point: the shown mesh's result is a piecewise linear
+  // map, evaluated like the deformed texture is.
+  auto place = [this](const std::vector<Eigen::Vector2d>& points) {
+    if (points.empty()) return points;
+    formwork::Positions p(static_cast<Eigen::Index>(points.size()), 3);
+    for (size_t i = 0; i < points.size(); ++i) p.row(static_cast<Eigen::Index>(i)) << points[i].x(), points[i].y(), 0.0;
+    const formwork::Positions mapped = MapThroughDeformation(p, after_rest_mesh_.positions(), *deformed_, after_rest_mesh_.faces());
+    std::vector<Eigen::Vector2d> out;
+    for (Eigen::Index i = 0; i < mapped.rows(); ++i) out.emplace_back(mapped(i, 0), mapped(i, 1));
+    return out;
+  };
+  after_overlay_actor_->GetMapper()->SetInputDataObject(ConstraintOverlay(setup_, selected_, false, place));
+  after_overlay_actor_->VisibilityOn();
 }
 
 void ImageView::SetPending(const std::vector<Eigen::Vector2d>& points, bool closed) {
@@ -281,20 +322,40 @@ void ImageView::SetSalience(const std::optional<Eigen::VectorXd>& values) {
 }
 
 void ImageView::SetDeformed(const std::optional<formwork::Positions>& positions) {
-  if (!positions || !rest_ || positions->rows() != rest_->GetNumberOfPoints()) {
+  if (!positions || !rest_ || positions->rows() != rest_mesh_.num_vertices()) {
+    deformed_.reset();
     after_actor_->VisibilityOff();
+    UpdateAfterOverlay();
     Redraw();
     return;
   }
+  SetDeformedMesh(rest_mesh_, *positions);
+}
+
+void ImageView::SetDeformedMesh(const formwork::Mesh& rest, const formwork::Positions& deformed) {
+  if (!has_photo() || deformed.rows() != rest.num_vertices()) {
+    SetDeformed(std::nullopt);
+    return;
+  }
+  after_rest_mesh_ = rest;
+  deformed_ = deformed;
   vtkNew<vtkPoints> points;
-  points->SetNumberOfPoints(positions->rows());
-  for (Eigen::Index i = 0; i < positions->rows(); ++i) points->SetPoint(i, (*positions)(i, 0), (*positions)(i, 1), 0.0);
-  vtkNew<vtkPolyData> data;
+  points->SetNumberOfPoints(deformed.rows());
+  vtkNew<vtkFloatArray> coordinates;
+  coordinates->SetNumberOfComponents(2);
+  coordinates->SetNumberOfTuples(deformed.rows());
+  for (Eigen::Index i = 0; i < deformed.rows(); ++i) {
+    points->SetPoint(i, deformed(i, 0), deformed(i, 1), 0.0);
+    // Each vertex shows the photo where it was before the deformation.
+    coordinates->SetTuple2(i, rest.positions()(i, 0) / photo_width_, rest.positions()(i, 1) / photo_height_);
+  }
+  vtkSmartPointer<vtkPolyData> data = MeshToPolyData(rest);
   data->SetPoints(points);
-  data->SetPolys(rest_->GetPolys());
-  data->GetPointData()->SetTCoords(rest_->GetPointData()->GetTCoords());
+  data->GetPointData()->SetNormals(nullptr);
+  data->GetPointData()->SetTCoords(coordinates);
   vtkPolyDataMapper::SafeDownCast(after_actor_->GetMapper())->SetInputData(data);
   after_actor_->VisibilityOn();
+  UpdateAfterOverlay();
   Redraw();
 }
 

@@ -43,7 +43,8 @@ class ImageView : public MeshView {
 
   /// Draws the constraints of an image constraints document (pins with their targets,
   /// straight lines, polylines and polygons), `selected` (an index into its "constraints")
-  /// highlighted. Malformed entries are skipped: the document is checked when solved.
+  /// highlighted. Malformed entries are skipped: the document is checked when solved. With a
+  /// deformed photo, the deformed side shows the same points carried through the deformation.
   void SetConstraints(const nlohmann::json& setup, int selected = -1);
   /// The curve being drawn (clicked points so far), closed for polygons.
   void SetPending(const std::vector<Eigen::Vector2d>& points, bool closed);
@@ -55,6 +56,10 @@ class ImageView : public MeshView {
   /// The deformed positions of the rest mesh's vertices (`#V x 3`), shown textured on the
   /// right half in compare mode; nothing: no result (the right half stays empty).
   void SetDeformed(const std::optional<formwork::Positions>& positions);
+  /// The same for a deformation given on another triangulation of the photo: `rest` in photo
+  /// pixels, `deformed` its vertices' deformed positions (the solve's own mesh, whose edges
+  /// follow the drawn curves, so they come out exactly as solved).
+  void SetDeformedMesh(const formwork::Mesh& rest, const formwork::Positions& deformed);
   /// Before (left) and after (right) side by side, one camera; off: the photo alone.
   void SetCompare(bool on);
   bool compare() const { return compare_; }
@@ -66,6 +71,7 @@ class ImageView : public MeshView {
   vtkRenderer* after_renderer() const { return after_renderer_; }
   vtkActor* after_actor() const { return after_actor_; }
   vtkActor* salience_actor() const { return salience_actor_; }
+  vtkActor* after_overlay_actor() const { return after_overlay_actor_; }
 
  protected:
   void resizeEvent(QResizeEvent* event) override;
@@ -77,7 +83,15 @@ class ImageView : public MeshView {
   vtkNew<vtkActor> overlay_actor_;
   vtkNew<vtkActor> pending_actor_;
   vtkNew<vtkActor> salience_actor_;
+  vtkNew<vtkActor> after_overlay_actor_;
+  void UpdateAfterOverlay();
+
   vtkSmartPointer<vtkPolyData> rest_;  // the rest mesh with its texture coordinates
+  formwork::Mesh rest_mesh_;
+  formwork::Mesh after_rest_mesh_;  // the triangulation the deformed side shows
+  std::optional<formwork::Positions> deformed_;
+  nlohmann::json setup_ = nlohmann::json::object();
+  int selected_ = -1;
   int photo_width_ = 0;
   int photo_height_ = 0;
   bool compare_ = false;

@@ -29,6 +29,7 @@
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkRenderWindow.h>
 #include <vtkRendererCollection.h>
 #include <vtkTexture.h>
@@ -78,14 +79,15 @@ formwork::Image TestPhoto() {
 // One main window for all the tests, as the application has one. It is never destroyed: it
 // lives until the process ends, so the tests do not depend on every panel's teardown.
 struct SharedWindow {
-  QTemporaryDir folder;
   std::string photo_path;
   MainWindow* window = nullptr;
 };
 SharedWindow& Shared() {
+  // The photo's folder is removed at exit (it needs no QApplication for that).
+  static QTemporaryDir folder;
   static SharedWindow* shared = [] {
     auto* s = new SharedWindow;
-    s->photo_path = s->folder.filePath(QStringLiteral("photo.png")).toStdString();
+    s->photo_path = folder.filePath(QStringLiteral("photo.png")).toStdString();
     formwork::WriteImage(TestPhoto(), s->photo_path);
     s->window = new MainWindow(nullptr, /*use_settings=*/false);
     s->window->show();
@@ -360,6 +362,11 @@ TEST(ImageMode, DeformStraightensTheLineKeepsThePinComparesAndExports) {
   EXPECT_EQ(bench.view().after_renderer()->GetActiveCamera(), bench.view().renderer()->GetActiveCamera());
   EXPECT_TRUE(bench.view().after_actor()->GetVisibility());
   EXPECT_EQ(bench.view().after_actor()->GetTexture(), bench.view().texture());
+  // The deformed side is the solve's own triangulation, whose edges follow the line.
+  EXPECT_EQ(vtkPolyData::SafeDownCast(bench.view().after_actor()->GetMapper()->GetInput())->GetNumberOfPoints(),
+            result->mesh.mesh.num_vertices());
+  // The drawn constraints are carried over to the deformed side.
+  EXPECT_TRUE(bench.view().after_overlay_actor()->GetVisibility());
   SaveAndCheck(bench.view(), "image_compare.png");
 
   // Export: the engine's rendering, the photo's size; the photo itself is refused.
@@ -383,6 +390,30 @@ TEST(ImageMode, DeformStraightensTheLineKeepsThePinComparesAndExports) {
   EXPECT_FALSE(bench.document().session().result.has_value());
   EXPECT_FALSE(bench.view().after_actor()->GetVisibility());
   EXPECT_THROW(dock.ExportImage(QString::fromStdString(out)), formwork::Error);
+
+  // The saved session reopens with its constraints and result, and exports again (rendered on
+  // the shown mesh now that the solve's own triangulation is gone): close to the engine's
+  // rendering on the solve's triangulation.
+  ASSERT_TRUE(bench.window.OpenFile(session));
+  ASSERT_TRUE(dock.active());
+  EXPECT_EQ(dock.list().count(), 2);
+  EXPECT_EQ(dock.last_result(), nullptr);
+  ASSERT_TRUE(bench.document().session().result.has_value());
+  EXPECT_TRUE(bench.view().after_actor()->GetVisibility());
+  const std::string again = bench.folder.filePath(QStringLiteral("again.png")).toStdString();
+  dock.ExportImage(QString::fromStdString(again));
+  const formwork::Image reopened = formwork::ReadImage(again);
+  ASSERT_EQ(reopened.width, kPhotoWidth);
+  ASSERT_EQ(reopened.height, kPhotoHeight);
+  ASSERT_EQ(reopened.channels, exported.channels);
+  double squared = 0;
+  for (size_t i = 0; i < exported.pixels.size(); ++i) {
+    const double d = double(exported.pixels[i]) - double(reopened.pixels[i]);
+    squared += d * d;
+  }
+  const double psnr = 10 * std::log10(255.0 * 255.0 / (squared / exported.pixels.size()));
+  std::printf("export after reopening against the engine's rendering: PSNR %.1f dB\n", psnr);
+  EXPECT_GT(psnr, 25.0);
 }
 
 }  // namespace
