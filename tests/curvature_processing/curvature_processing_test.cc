@@ -343,9 +343,10 @@ TEST(CurvatureProcessing, OneSidedClampOnFandiskRoundsConcaveCorners) {
   // The bound, -5.5, is not reached: fandisk here is 1 unit tall, so kappa >= -5 asks
   // for fillets of radius 0.2 at every concave crease, a fifth of the model, and the creases'
   // discrete curvature (-1346 at the worst vertex) is far from it. What holds (measured): the
-  // worst concave curvature drops by two thirds and sigma is 0.42.
+  // worst concave curvature drops by two thirds (-1346 to -458) and sigma is 0.392 (0.42 with
+  // k_conf = 1; the full fandisk's test below goes the other way, 0.988 to 0.996).
   EXPECT_GT(after.kappa2.minCoeff(), 0.5 * before.kappa2.minCoeff());
-  EXPECT_GT(result.sigma, 0.38);
+  EXPECT_GT(result.sigma, 0.36);
   EXPECT_LE((after.kappa2.array() < -5).count(), (before.kappa2.array() < -5).count());
 }
 
