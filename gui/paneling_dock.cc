@@ -97,6 +97,42 @@ formwork::SessionField SampleField(const std::vector<formwork::SampleOutcome>& s
 
 }  // namespace
 
+nlohmann::json StoredGroundPaths(const WorkbenchDocument& document) {
+  const nlohmann::json& view = document.session().view;
+  if (!view.is_object() || !view.contains(kViewKey) || !view[kViewKey].is_object()) return nullptr;
+  const nlohmann::json& paneling = view[kViewKey];
+  return paneling.contains("ground_paths") ? paneling["ground_paths"] : nlohmann::json();
+}
+
+SetGroundPathsCommand::SetGroundPathsCommand(WorkbenchDocument* document, nlohmann::json paths,
+                                             std::function<void()> applied, const QString& text)
+    : DocumentCommand(document, text.isEmpty() ? QObject::tr("Ground paths") : text),
+      before_(StoredGroundPaths(*document)),
+      after_(std::move(paths)),
+      applied_(std::move(applied)) {
+  const nlohmann::json& view = document->session().view;
+  section_existed_ = view.is_object() && view.contains(kViewKey);
+}
+
+void SetGroundPathsCommand::redo() { Apply(after_); }
+void SetGroundPathsCommand::undo() { Apply(before_); }
+
+void SetGroundPathsCommand::Apply(const nlohmann::json& paths) {
+  nlohmann::json view = document()->session().view.is_object() ? document()->session().view : nlohmann::json::object();
+  if (paths.is_null()) {
+    if (view.contains(kViewKey) && view[kViewKey].is_object()) {
+      view[kViewKey].erase("ground_paths");
+      // Undoing the first paths of a session leaves its view state as it was read.
+      if (view[kViewKey].empty() && !section_existed_) view.erase(kViewKey);
+    }
+  } else {
+    if (!view.contains(kViewKey) || !view[kViewKey].is_object()) view[kViewKey] = nlohmann::json::object();
+    view[kViewKey]["ground_paths"] = paths;
+  }
+  document()->SetViewState(view);
+  if (applied_) applied_();
+}
+
 PanelingPanel::PanelingPanel(MainWindow& window, const formwork::PluginRegistry& registry)
     : QWidget(&window), window_(window), document_(*window.document()), registry_(registry) {
   runner_ = new PanelingRunner(registry_, this);
@@ -274,13 +310,17 @@ void PanelingPanel::OnDocumentReset() {
   geometry_ready_ = false;
   overlay_->ClearGeometry();
   paint_->setChecked(false);
+  // A path still being drawn belonged to the previous document: finishing it (the tool does
+  // when it is switched off) is no edit of this one.
+  applying_paths_ = true;
   draw_paths_->setChecked(false);
+  paths_->SetPaths({});
+  applying_paths_ = false;
   const bool paneling = is_paneling();
   setEnabled(paneling);
   if (!paneling) {
     histogram_->Clear();
     summary_->clear();
-    paths_->SetPaths({});
     return;
   }
   const formwork::Session& session = document_.session();
@@ -297,11 +337,7 @@ void PanelingPanel::OnDocumentReset() {
     // The design opened a moment ago; if it has become unreadable, Run reports why.
   }
   vis_max_->setValue(std::max(vis_max_->value(), vis_min_->value()));
-  const nlohmann::json& view = session.view;
-  paths_->SetPaths(view.is_object() && view.contains(kViewKey) && view[kViewKey].is_object() &&
-                           view[kViewKey].contains("ground_paths")
-                       ? GroundPathsFromJson(view[kViewKey]["ground_paths"])
-                       : std::vector<formwork::GroundPath>{});
+  ShowStoredGroundPaths();
   // After the main window has shown the new mesh (its own handler of this signal runs later
   // and makes the surface visible again): a reopened session's panels go on top of that.
   QTimer::singleShot(0, this, [this, generation = document_generation_] {
@@ -405,7 +441,10 @@ bool PanelingPanel::Run() {
   if (runner_->running()) return false;
   formwork::PanelingDesign design;
   try {
-    design = DesignForRun(document_.session());
+    // Messages name the session file, or the design while the session is unsaved.
+    const std::string where = document_.session_path().isEmpty() ? document_.session().source
+                                                                 : document_.session_path().toStdString();
+    design = formwork::PanelingSessionDesign(document_.session(), where);
   } catch (const std::exception& e) {
     ShowMessage(QString::fromStdString(e.what()), true);
     Q_EMIT RunFailed(QString::fromStdString(e.what()));
@@ -549,11 +588,25 @@ void PanelingPanel::ChooseAndExport() {
 }
 
 void PanelingPanel::StoreGroundPaths() {
-  if (!is_paneling()) return;
-  nlohmann::json view = document_.session().view.is_object() ? document_.session().view : nlohmann::json::object();
-  if (!view.contains(kViewKey) || !view[kViewKey].is_object()) view[kViewKey] = nlohmann::json::object();
-  view[kViewKey]["ground_paths"] = GroundPathsToJson(paths_->paths());
-  document_.SetViewState(view);
+  if (!is_paneling() || applying_paths_) return;
+  nlohmann::json after = GroundPathsToJson(paths_->paths());
+  const nlohmann::json before = StoredGroundPaths(document_);
+  if (after == before || (after.empty() && before.is_null())) return;
+  QPointer<PanelingPanel> self(this);
+  const QString text = paths_->paths().empty() ? tr("Clear ground paths")
+                                               : tr("Ground paths (%1)").arg(paths_->paths().size());
+  document_.Push(new SetGroundPathsCommand(
+      &document_, std::move(after), [self] {
+        if (self) self->ShowStoredGroundPaths();
+      },
+      text));
+}
+
+void PanelingPanel::ShowStoredGroundPaths() {
+  applying_paths_ = true;
+  const nlohmann::json stored = StoredGroundPaths(document_);
+  paths_->SetPaths(stored.is_null() ? std::vector<formwork::GroundPath>{} : GroundPathsFromJson(stored));
+  applying_paths_ = false;
 }
 
 bool PanelingPanel::ComputeVisibilityThresholds() {

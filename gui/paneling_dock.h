@@ -9,14 +9,18 @@
 // folder (report.json, panels.obj/.mtl, samples.csv).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <thread>
 
 #include <QString>
 #include <QWidget>
 
+#include <nlohmann/json.hpp>
+
 #include "formwork/plugin_registry.h"
 #include "paneling_runner.h"
+#include "workbench_document.h"
 
 class QCheckBox;
 class QComboBox;
@@ -33,13 +37,35 @@ class MainWindow;
 class MoldReuseChart;
 class PanelingOverlay;
 class ThresholdBrush;
-class WorkbenchDocument;
 
 /// The per-sample fields a run stores (domain "sample", one value per curve-network sample).
 inline constexpr const char* kSampleDivergenceField = "sample_divergence_mm";
 inline constexpr const char* kSampleKinkField = "sample_kink_deg";
 inline constexpr const char* kSampleDivergenceThresholdField = "sample_divergence_threshold_mm";
 inline constexpr const char* kSampleKinkThresholdField = "sample_kink_threshold_deg";
+
+/// The ground paths of a paneling session as the document holds them: the view state's
+/// "paneling": {"ground_paths": [...]} (GroundPathsToJson format), null when there is none.
+nlohmann::json StoredGroundPaths(const WorkbenchDocument& document);
+
+/// One undo step that replaces the session's ground paths (StoredGroundPaths) with `paths`
+/// (null removes the entry); undo restores the previous entry exactly, absent included. The
+/// paths are part of the session file, so this marks the document modified. `applied` runs
+/// after every redo and undo, for the view to draw what the document now holds.
+class SetGroundPathsCommand : public DocumentCommand {
+ public:
+  SetGroundPathsCommand(WorkbenchDocument* document, nlohmann::json paths, std::function<void()> applied,
+                        const QString& text = QString());
+  void redo() override;
+  void undo() override;
+
+ private:
+  void Apply(const nlohmann::json& paths);
+
+  nlohmann::json before_, after_;
+  bool section_existed_ = false;  // the view state had a "paneling" entry before
+  std::function<void()> applied_;
+};
 
 class PanelingPanel : public QWidget {
   Q_OBJECT
@@ -101,6 +127,7 @@ class PanelingPanel : public QWidget {
   void ShowMessage(const QString& message, bool error);
   void ChooseAndExport();
   void StoreGroundPaths();
+  void ShowStoredGroundPaths();
   bool is_paneling() const;
 
   MainWindow& window_;
@@ -119,6 +146,9 @@ class PanelingPanel : public QWidget {
   int document_generation_ = 0;
   int run_generation_ = -1;
   std::thread visibility_worker_;
+  // Set while the tool is given the document's paths (undo, redo, a new document), whose
+  // PathsChanged is then not a new edit.
+  bool applying_paths_ = false;
 
   QComboBox* mode_ = nullptr;
   QSpinBox* threads_ = nullptr;

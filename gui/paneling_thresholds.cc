@@ -1,37 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "paneling_thresholds.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "formwork/adaptive_thresholds.h"
 #include "formwork/error.h"
 
 namespace formwork_gui {
-
-formwork::PanelingDesign DesignForRun(const formwork::Session& session) {
-  const std::string& path = session.source;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw formwork::Error(path, "cannot open the design file");
-  std::stringstream text;
-  text << in.rdbuf();
-  const auto field = session.fields.find(kKinkThresholdField);
-  if (field == session.fields.end() || field->second.domain != "vertex") {
-    return formwork::PanelingDesignFromJsonText(text.str(), path);
-  }
-  // Parsed here only to add the field; every check (syntax included) is the engine's, on the
-  // text below, so a broken design reads exactly as it does on the command line.
-  nlohmann::json design = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
-  if (!design.is_object()) return formwork::PanelingDesignFromJsonText(text.str(), path);
-  const Eigen::VectorXd& values = field->second.values;
-  nlohmann::json field_values = nlohmann::json::array();
-  for (Eigen::Index v = 0; v < values.size(); ++v) field_values.push_back(values[v]);
-  if (!design.contains("adaptive_thresholds") || !design["adaptive_thresholds"].is_object()) {
-    design["adaptive_thresholds"] = nlohmann::json::object();
-  }
-  design["adaptive_thresholds"]["kink_deg"] = {{"field", field_values}};
-  return formwork::PanelingDesignFromJsonText(design.dump(), path);
-}
 
 Eigen::VectorXd VisibilityKinkThresholds(const formwork::Mesh& reference,
                                          const std::vector<formwork::GroundPath>& paths,

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // The per-vertex kink thresholds of a paneling session (thesis 4.4): the session field
 // "kink_threshold_deg" (one value per vertex of the design's reference surface F, degrees),
-// painted with the brush or computed from ground paths, and how a run uses it: the design is
-// read from its file with that field as its `adaptive_thresholds.kink_deg.field`, the inline
-// per-vertex array docs/paneling.md describes, so the engine interpolates it at every sample.
-// The ground paths live in the session's view state ("paneling": {"ground_paths": ...}).
+// painted with the brush or computed from ground paths here. A run reads the design with that
+// field through the engine's formwork::PanelingSessionDesign (paneling_session.h), the function
+// SolveSession also calls, so a saved session solved from Python gives the panels of the GUI.
+// The ground paths are part of the session's view state ("paneling": {"ground_paths": ...}),
+// changed only through the document's undo stack (SetGroundPathsCommand, paneling_dock.h).
 #pragma once
 
 #include <string>
@@ -14,20 +15,14 @@
 #include <nlohmann/json.hpp>
 
 #include "formwork/mesh.h"
-#include "formwork/paneling_design.h"
+#include "formwork/paneling_session.h"
 #include "formwork/session.h"
 #include "formwork/visibility.h"
 
 namespace formwork_gui {
 
 /// The session field of the painted or computed kink thresholds (degrees, per vertex of F).
-inline constexpr const char* kKinkThresholdField = "kink_threshold_deg";
-
-/// Reads the design of paneling session `session` (its source) for a run. With the field
-/// kKinkThresholdField (a "vertex" field), its values replace the design's
-/// `adaptive_thresholds.kink_deg` (the field source, inline). Throws formwork::Error naming the
-/// design file and the entry (the engine's messages: a threshold <= 0, a count that is not F's).
-formwork::PanelingDesign DesignForRun(const formwork::Session& session);
+inline constexpr const char* kKinkThresholdField = formwork::kKinkThresholdFieldName;
 
 /// How ground paths turn into kink thresholds (VisibilityThreshold, adaptive_thresholds.h).
 struct VisibilityKinkSettings {

@@ -15,6 +15,7 @@
 #include "formwork/mesh_io.h"
 #include "formwork/paneling_design.h"
 #include "formwork/paneling_output.h"
+#include "formwork/paneling_session.h"
 
 namespace formwork {
 namespace {
@@ -109,7 +110,8 @@ SessionResult SolvePaneling(const Session& session, const PluginRegistry& regist
   }
   paneling.num_threads = options.num_threads;
   paneling.progress = options.paneling_progress;
-  const PanelingDesign design = ReadPanelingDesign(session.source);
+  // With the painted or visibility-computed kink thresholds, as the workbench runs it.
+  const PanelingDesign design = PanelingSessionDesign(session, where);
   const PanelingResult panels = RunPaneling(design, registry, paneling);
   SessionResult result;
   result.report = PanelingReportJson(panels, design);

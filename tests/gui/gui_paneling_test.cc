@@ -34,7 +34,9 @@
 
 #include "formwork/error.h"
 #include "formwork/paneling_output.h"
+#include "formwork/plugin_loader.h"
 #include "formwork/session.h"
+#include "formwork/session_solve.h"
 #include "main_window.h"
 #include "mesh_view.h"
 #include "paint_brush.h"
@@ -124,6 +126,17 @@ struct Bench {
     return true;
   }
 };
+
+// A report without its timings, the only part two runs of one session may differ in.
+nlohmann::json WithoutSeconds(nlohmann::json json) {
+  if (json.is_object()) {
+    json.erase("seconds");
+    for (auto& [key, value] : json.items()) value = WithoutSeconds(value);
+  } else if (json.is_array()) {
+    for (auto& value : json) value = WithoutSeconds(value);
+  }
+  return json;
+}
 
 std::set<std::tuple<int, int, int>> CellColours(vtkPolyData* data) {
   std::set<std::tuple<int, int, int>> colours;
@@ -343,13 +356,30 @@ TEST(PanelingView, KinkThresholdStrokeChangesOnlyTheVerticesUnderTheBrush) {
   }
   EXPECT_EQ(bench.window.current_map(), QStringLiteral("field:kink_threshold_deg"));
 
-  // The run holds the samples to the painted field.
-  const formwork::PanelingDesign design = DesignForRun(bench.document().session());
+  // The run holds the samples to the painted field. (single-discrete: a mode whose runs repeat
+  // bit for bit, so a second run of the saved session can be compared with this one whole.)
+  bench.panel->mode_combo()->setCurrentIndex(1);
+  const formwork::PanelingDesign design = formwork::PanelingSessionDesign(bench.document().session(), "session");
   EXPECT_EQ(design.adaptive.kink.source, formwork::ThresholdSource::kField);
   ASSERT_TRUE(bench.RunAndWait());
   EXPECT_EQ(bench.report().at("sample_thresholds").at("kink_deg").at("source"), "field");
   EXPECT_GT(bench.report().at("sample_thresholds").at("kink_deg").at("max").get<double>(), 3.0);
   ASSERT_NO_THROW(SaveScreenshot(view, QString::fromStdString(ShotPath("paneling_painted.png"))));
+
+  // Saved and solved as a script would (formwork.Session.solve): the report the GUI stored,
+  // and not the one of the same session without the painted field.
+  const QString saved = bench.folder.filePath(QStringLiteral("painted.session.json"));
+  ASSERT_NO_THROW(bench.document().SaveAs(saved));
+  formwork::Session reread = formwork::ReadSession(saved.toStdString());
+  formwork::SessionSolveOptions options;
+  options.where = saved.toStdString();
+  options.num_threads = bench.panel->threads()->value();
+  const nlohmann::json solved = formwork::SolveSession(reread, formwork::GlobalPluginRegistry(), options).report;
+  EXPECT_EQ(WithoutSeconds(solved), WithoutSeconds(bench.report()));
+  reread.fields.erase(kKinkThresholdField);
+  const nlohmann::json plain = formwork::SolveSession(reread, formwork::GlobalPluginRegistry(), options).report;
+  EXPECT_EQ(plain.at("sample_thresholds").at("kink_deg").at("source"), "global");
+  EXPECT_NE(plain.at("sample_thresholds").at("kink_deg"), solved.at("sample_thresholds").at("kink_deg"));
 
   bench.document().undo_stack()->undo();  // the run
   bench.document().undo_stack()->undo();  // the stroke
@@ -362,6 +392,8 @@ TEST(PanelingView, GroundPathClicksGiveVisibilityThresholds) {
   ASSERT_TRUE(bench.window.OpenFile(QString::fromStdString(bench.design)));
   MeshView& view = *bench.window.view();
   bench.panel->path_toggle()->setChecked(true);
+  const nlohmann::json view_before = bench.document().session().view;
+  const int steps_before = bench.document().undo_stack()->count();
   const formwork::Mesh& mesh = bench.document().mesh();
   view.Redraw();
   // Two clicks across the flat half, then Enter: one path on the ground below them.
@@ -386,8 +418,39 @@ TEST(PanelingView, GroundPathClicksGiveVisibilityThresholds) {
   EXPECT_NEAR(paths[0].points[0].x(), -3.0, 0.1);
   EXPECT_NEAR(paths[0].points[1].y(), 1.0, 0.1);
   EXPECT_DOUBLE_EQ(paths[0].points[0].z(), 0.0);  // the ground: the lowest point of the strip
-  // Stored in the view state, so a save keeps them.
+  // Stored in the session (its view state), so a save keeps them, as one undo step.
   EXPECT_EQ(GroundPathsFromJson(bench.document().session().view.at("paneling").at("ground_paths")).size(), 1u);
+  QUndoStack* undo = bench.document().undo_stack();
+  EXPECT_EQ(undo->count(), steps_before + 1);
+  const std::vector<formwork::GroundPath> drawn = paths;
+  const nlohmann::json stored = bench.document().session().view;
+  auto expect_drawn = [&] {
+    const std::vector<formwork::GroundPath>& now = bench.panel->ground_paths().paths();
+    ASSERT_EQ(now.size(), drawn.size());
+    for (size_t p = 0; p < drawn.size(); ++p) {
+      EXPECT_EQ(now[p].points, drawn[p].points);
+      EXPECT_EQ(now[p].eye_height, drawn[p].eye_height);
+    }
+    EXPECT_EQ(bench.document().session().view, stored);
+  };
+  undo->undo();
+  EXPECT_TRUE(bench.panel->ground_paths().paths().empty());
+  EXPECT_EQ(bench.document().session().view, view_before);
+  EXPECT_TRUE(StoredGroundPaths(bench.document()).is_null());
+  undo->redo();
+  expect_drawn();
+  // Clearing is one more step, undone back to the same path.
+  bench.panel->ground_paths().SetPaths({});
+  EXPECT_EQ(undo->count(), steps_before + 2);
+  EXPECT_TRUE(StoredGroundPaths(bench.document()).empty());
+  undo->undo();
+  expect_drawn();
+  // Clearing no paths is no edit.
+  undo->undo();
+  bench.panel->ground_paths().SetPaths({});
+  EXPECT_EQ(undo->index(), steps_before);
+  undo->redo();
+  expect_drawn();
 
   QSignalSpy done(bench.panel, &PanelingPanel::VisibilityFinished);
   ASSERT_TRUE(bench.panel->ComputeVisibilityThresholds());

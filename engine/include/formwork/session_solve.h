@@ -42,9 +42,10 @@ struct SessionSolveOptions {
 ///   image constraints file, docs/image_deformation.md, and a painted "salience" field) and
 ///   deforms; positions are the deformed vertices of the triangulation of the solve (the one
 ///   whose constraint edges are the setup's curves, not ImageSessionMesh).
-/// - paneling: reads the design (the source) and runs the paneling; the setup may hold "mode"
-///   ("full", "single-discrete", "greedy"); positions stay empty, the report is that of
-///   `formwork panel --json`.
+/// - paneling: reads the design (the source) with the session's "kink_threshold_deg" field as
+///   its kink thresholds (PanelingSessionDesign, paneling_session.h) and runs the paneling; the
+///   setup may hold "mode" ("full", "single-discrete", "greedy"); positions stay empty, the
+///   report is that of `formwork panel --json` on that design.
 /// The same session and registry give the same result bit for bit. Throws formwork::Error
 /// naming the session (options.where) or the source file and the problem; on an error the
 /// session's previous result is kept.
