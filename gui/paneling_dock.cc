@@ -235,11 +235,13 @@ PanelingPanel::PanelingPanel(MainWindow& window, const formwork::PluginRegistry&
   connect(runner_, &PanelingRunner::Cancelled, this, [this] {
     SetRunning(false);
     ShowMessage(tr("Paneling cancelled; the previous result is kept"), false);
+    DropPendingExport(tr("export: the run was cancelled; nothing written"));
     Q_EMIT RunCancelled();
   });
   connect(runner_, &PanelingRunner::Failed, this, [this](const QString& message) {
     SetRunning(false);
     ShowMessage(message, true);
+    DropPendingExport(message);
     Q_EMIT RunFailed(message);
   });
 
@@ -306,6 +308,7 @@ bool PanelingPanel::running() const { return runner_->running(); }
 void PanelingPanel::OnDocumentReset() {
   ++document_generation_;
   if (runner_->running()) runner_->Cancel();  // its result would belong to the old document
+  DropPendingExport(tr("export: another file was opened during the run; nothing written"));
   last_run_.reset();
   geometry_ready_ = false;
   overlay_->ClearGeometry();
@@ -387,7 +390,8 @@ void PanelingPanel::RefreshResult() {
                         .arg(report.value("within_thresholds_pct", 0.0), 0, 'f', 1)
                         .arg(report.contains("sample_thresholds") ? report["sample_thresholds"].value("samples_met", 0) : 0)
                         .arg(report.value("samples", 0)));
-  export_button_->setEnabled(last_run_ != nullptr);
+  // A reopened result can be exported too, after running again (ChooseAndExport asks).
+  export_button_->setEnabled(true);
   if (!show_panels_->isChecked()) {
     overlay_->HidePanels();
   } else if (EnsureGeometry()) {
@@ -497,6 +501,7 @@ void PanelingPanel::OnFinished(std::shared_ptr<const PanelingRun> run) {
   SetRunning(false);
   if (run_generation_ != document_generation_) {
     ShowMessage(tr("Paneling of the previous document dropped"), false);
+    DropPendingExport(tr("export: another file was opened during the run; nothing written"));
     Q_EMIT RunCancelled();
     return;
   }
@@ -505,6 +510,7 @@ void PanelingPanel::OnFinished(std::shared_ptr<const PanelingRun> run) {
     result.report = formwork::PanelingReportJson(run->result, run->design);
   } catch (const std::exception& e) {
     ShowMessage(QString::fromStdString(e.what()), true);
+    DropPendingExport(QString::fromStdString(e.what()));
     Q_EMIT RunFailed(QString::fromStdString(e.what()));
     return;
   }
@@ -548,12 +554,51 @@ void PanelingPanel::OnFinished(std::shared_ptr<const PanelingRun> run) {
                      .arg(run->result.cost, 0, 'g', 6)
                      .arg(run->result.seconds, 0, 'f', 1));
   Q_EMIT RunFinished();
+  if (!pending_export_.isEmpty()) {
+    const QString folder = pending_export_;
+    pending_export_.clear();
+    try {
+      ExportTo(folder, pending_overwrite_);
+      ShowMessage(tr("Ran again and wrote report.json, panels.obj, panels.mtl and samples.csv to %1").arg(folder), false);
+      Q_EMIT ExportFinished(folder);
+    } catch (const std::exception& e) {
+      ShowMessage(QString::fromStdString(e.what()), true);
+      Q_EMIT ExportFailed(QString::fromStdString(e.what()));
+    }
+  }
+}
+
+void PanelingPanel::DropPendingExport(const QString& message) {
+  if (pending_export_.isEmpty()) return;
+  pending_export_.clear();
+  Q_EMIT ExportFailed(message);
+}
+
+bool PanelingPanel::can_export_directly() const {
+  const formwork::Session& session = document_.session();
+  if (!last_run_ || !HasPanels(session)) return false;
+  nlohmann::json expected = formwork::PanelingReportJson(last_run_->result, last_run_->design);
+  expected["mode"] = formwork::PanelingModeName(last_run_->mode);
+  return expected == session.result->report;
+}
+
+bool PanelingPanel::RunAndExport(const QString& folder, bool overwrite) {
+  if (folder.isEmpty() || runner_->running()) return false;
+  if (!Run()) return false;
+  pending_export_ = folder;
+  pending_overwrite_ = overwrite;
+  step_->setText(step_->text() + tr(" (then export to %1)").arg(folder));
+  return true;
 }
 
 void PanelingPanel::ExportTo(const QString& folder, bool overwrite) {
   const formwork::Session& session = document_.session();
-  if (!last_run_ || !HasPanels(session)) {
-    throw formwork::Error("export", "no paneling result of this window to write (run the paneling first)");
+  if (!HasPanels(session)) {
+    throw formwork::Error("export", "no paneling result to write (run the paneling first)");
+  }
+  if (!last_run_) {
+    throw formwork::Error("export", "this result was opened from a session, which holds the report but not the "
+                                    "panels' geometry; run the paneling again to export (Export offers to)");
   }
   nlohmann::json expected = formwork::PanelingReportJson(last_run_->result, last_run_->design);
   expected["mode"] = formwork::PanelingModeName(last_run_->mode);
@@ -567,6 +612,17 @@ void PanelingPanel::ExportTo(const QString& folder, bool overwrite) {
 }
 
 void PanelingPanel::ChooseAndExport() {
+  const bool rerun = !can_export_directly();
+  if (rerun && QMessageBox::question(
+                   this, tr("Export"),
+                   tr("The result on screen was not run in this window (a reopened session holds the report, "
+                      "not the panels' geometry the output folder needs).\n\nRun the paneling again "
+                      "(mode %1, the session's kink thresholds, %2 threads) and export that run? Its result "
+                      "replaces the one on screen (one undo step).")
+                       .arg(mode_->currentText())
+                       .arg(threads_->value())) != QMessageBox::Yes) {
+    return;
+  }
   const QString folder = QFileDialog::getExistingDirectory(this, tr("Export the paneling output folder"));
   if (folder.isEmpty()) return;
   const formwork::PanelingOutputFiles files = formwork::PanelingOutputFilesIn(folder.toStdString(), false);
@@ -577,6 +633,10 @@ void PanelingPanel::ChooseAndExport() {
   if (overwrite && QMessageBox::question(this, tr("Export"),
                                          tr("%1 already holds paneling output. Replace it?").arg(folder)) !=
                        QMessageBox::Yes) {
+    return;
+  }
+  if (rerun) {
+    RunAndExport(folder, overwrite);  // failures are shown by the run, and ExportFailed
     return;
   }
   try {

@@ -83,8 +83,18 @@ class PanelingPanel : public QWidget {
 
   /// Writes the output folder of the result on screen to `folder` (created if missing) with
   /// the engine's writer; `overwrite` allows replacing its files. Throws formwork::Error (one
-  /// line) when there is no result run in this window or a file cannot be written.
+  /// line) when there is no result run in this window (a reopened session: see RunAndExport)
+  /// or a file cannot be written.
   void ExportTo(const QString& folder, bool overwrite);
+  /// Export for a result this window did not run (a reopened session holds the report, not
+  /// the panels' geometry the writer needs): runs the paneling again, as Run does (the dock's
+  /// mode, the session's thresholds, one undo step that replaces the result on screen), then
+  /// ExportTo(folder, overwrite) with it. Returns false when the run cannot start; ends with
+  /// ExportFinished, or ExportFailed with the one-line reason (the run failed or was
+  /// cancelled, a file could not be written).
+  bool RunAndExport(const QString& folder, bool overwrite);
+  /// Whether the result on screen can be exported without running again.
+  bool can_export_directly() const;
 
   /// Computes the kink thresholds from the ground paths off the GUI thread and stores them as
   /// the field kink_threshold_deg (one undo step). Ends with VisibilityFinished or Failed.
@@ -115,6 +125,8 @@ class PanelingPanel : public QWidget {
   void RunCancelled();
   void RunFailed(const QString& message);
   void VisibilityFinished();
+  void ExportFinished(const QString& folder);
+  void ExportFailed(const QString& message);
 
  private:
   void OnDocumentReset();
@@ -126,6 +138,7 @@ class PanelingPanel : public QWidget {
   void SetRunning(bool running);
   void ShowMessage(const QString& message, bool error);
   void ChooseAndExport();
+  void DropPendingExport(const QString& message);
   void StoreGroundPaths();
   void ShowStoredGroundPaths();
   bool is_paneling() const;
@@ -149,6 +162,9 @@ class PanelingPanel : public QWidget {
   // Set while the tool is given the document's paths (undo, redo, a new document), whose
   // PathsChanged is then not a new edit.
   bool applying_paths_ = false;
+  // The folder RunAndExport writes once its run is in (empty: no export waiting).
+  QString pending_export_;
+  bool pending_overwrite_ = false;
 
   QComboBox* mode_ = nullptr;
   QSpinBox* threads_ = nullptr;

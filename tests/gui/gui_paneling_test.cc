@@ -224,7 +224,7 @@ TEST(PanelingView, RunShowsPanelTypesMoldsSamplesAndUndoRemovesIt) {
   EXPECT_EQ(saved.fields.count(kSampleDivergenceField), 1u);
   {
     // Reopened, the saved session shows the same panels, histogram and sample maps; it cannot
-    // export (the session holds the report, not the panels' geometry).
+    // export as it is (the session holds the report, not the panels' geometry).
     MainWindow reopened(nullptr, /*use_settings=*/false);
     reopened.ResizeViewTo(kShotSize, /*fixed=*/true);
     reopened.show();
@@ -240,7 +240,52 @@ TEST(PanelingView, RunShowsPanelTypesMoldsSamplesAndUndoRemovesIt) {
     panel->SetSampleMap(PanelingPanel::SampleMap::kDivergence);
     EXPECT_TRUE(panel->overlay().showing_samples());
     EXPECT_EQ(panel->mode_combo()->currentText(), "full");
-    EXPECT_THROW(panel->ExportTo(bench.folder.filePath("reopened_out"), false), formwork::Error);
+    const QString reopened_out = bench.folder.filePath("reopened_out");
+    try {
+      panel->ExportTo(reopened_out, false);
+      ADD_FAILURE() << "a reopened result exported without its geometry";
+    } catch (const formwork::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("run the paneling again to export"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(QFileInfo::exists(reopened_out));
+    EXPECT_FALSE(panel->can_export_directly());
+
+    // Export of a reopened session runs it again (one undo step), then writes that run.
+    QUndoStack* undo = reopened.document()->undo_stack();
+    const int steps = undo->count();
+    const nlohmann::json stored = reopened.document()->session().result->report;
+    QSignalSpy exported(panel, &PanelingPanel::ExportFinished);
+    QSignalSpy export_failed(panel, &PanelingPanel::ExportFailed);
+    ASSERT_TRUE(panel->RunAndExport(reopened_out, false));
+    ASSERT_TRUE(exported.wait(kRunTimeoutMs) || !exported.isEmpty())
+        << (export_failed.isEmpty() ? std::string("timeout") : export_failed.front().front().toString().toStdString());
+    EXPECT_TRUE(export_failed.isEmpty());
+    EXPECT_EQ(exported.front().front().toString(), reopened_out);
+    EXPECT_EQ(undo->count(), steps + 1);
+    EXPECT_TRUE(panel->can_export_directly());
+    const nlohmann::json rerun = reopened.document()->session().result->report;
+    EXPECT_EQ(rerun.at("mode"), "full");
+    EXPECT_EQ(rerun.at("panels"), report.at("panels"));
+    for (const char* file : {"report.json", "panels.obj", "panels.mtl", "samples.csv"}) {
+      EXPECT_TRUE(QFileInfo(QDir(reopened_out).filePath(file)).size() > 0) << file;
+    }
+    nlohmann::json written;
+    std::ifstream(QDir(reopened_out).filePath("report.json").toStdString()) >> written;
+    EXPECT_EQ(written.at("panel_results"), rerun.at("panel_results"));
+    EXPECT_EQ(written.at("cost"), rerun.at("cost"));
+    // One group per panel in the OBJ, one row per sample (and a header) in the CSV.
+    std::ifstream obj(QDir(reopened_out).filePath("panels.obj").toStdString());
+    int groups = 0;
+    for (std::string line; std::getline(obj, line);) groups += line.rfind("g panel_", 0) == 0;
+    EXPECT_EQ(groups, panels);
+    std::ifstream csv(QDir(reopened_out).filePath("samples.csv").toStdString());
+    int rows = 0;
+    for (std::string line; std::getline(csv, line);) rows += !line.empty();
+    EXPECT_EQ(rows, report.at("samples").get<int>() + 1);
+    // Undo gives back the reopened result exactly.
+    undo->undo();
+    EXPECT_EQ(reopened.document()->session().result->report, stored);
+    EXPECT_FALSE(panel->can_export_directly());
   }
 
   // Export: the engine's output folder.
