@@ -17,6 +17,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QListWidget>
 #include <QMouseEvent>
 #include <QSignalSpy>
@@ -414,6 +415,39 @@ TEST(ImageMode, DeformStraightensTheLineKeepsThePinComparesAndExports) {
   const double psnr = 10 * std::log10(255.0 * 255.0 / (squared / exported.pixels.size()));
   std::printf("export after reopening against the engine's rendering: PSNR %.1f dB\n", psnr);
   EXPECT_GT(psnr, 25.0);
+}
+
+TEST(ImageMode, PolygonClosedByDoubleClickAndABadOneFailsWithOneLine) {
+  Bench bench;
+  ImageModeDock& dock = *bench.dock;
+  dock.factor().setValue(1.5);
+  dock.tool_action(ImageModeDock::Tool::kPolygon)->trigger();
+  // A bow tie: its edges cross, which the engine refuses for an area constraint.
+  bench.Click({40, 30});
+  bench.Click({120, 90});
+  bench.Click({120, 30});
+  // A double click as the window system delivers it: press, release, then the second press as
+  // a double-click event (QTest::mouseDClick sends only that last part).
+  const QPoint last = bench.WidgetPixel({40, 90});
+  QTest::mousePress(&bench.view(), Qt::LeftButton, Qt::NoModifier, last);
+  QTest::mouseRelease(&bench.view(), Qt::LeftButton, Qt::NoModifier, last);
+  QTest::mouseDClick(&bench.view(), Qt::LeftButton, Qt::NoModifier, last);
+  ASSERT_EQ(bench.Constraints().size(), 1u);
+  EXPECT_EQ(bench.Constraints()[0]["type"], "area");
+  EXPECT_EQ(bench.Constraints()[0]["polygon"].size(), 4u);
+  EXPECT_DOUBLE_EQ(bench.Constraints()[0]["factor"].get<double>(), 1.5);
+  EXPECT_TRUE(dock.pending().empty());
+
+  QSignalSpy failed(&dock, &ImageModeDock::deformFailed);
+  dock.Deform();
+  // The setup may be refused before the thread starts (then the signal has already come).
+  if (failed.isEmpty()) ASSERT_TRUE(failed.wait(60000));
+  const QString message = failed.at(0).at(0).toString();
+  std::printf("bad polygon: %s\n", qPrintable(message));
+  EXPECT_TRUE(message.contains(QStringLiteral("constraints[0]"))) << message.toStdString();
+  EXPECT_FALSE(message.contains(QLatin1Char('\n')));
+  EXPECT_FALSE(bench.document().session().result.has_value());
+  EXPECT_FALSE(dock.running());
 }
 
 }  // namespace
