@@ -62,7 +62,7 @@ ConstraintDock::ConstraintDock(MeshView& view, const formwork::PluginRegistry& r
   live_timer_ = new QTimer(this);
   live_timer_->setSingleShot(true);
   live_timer_->setInterval(kLiveDelayMs);
-  connect(live_timer_, &QTimer::timeout, this, &ConstraintDock::Solve);
+  connect(live_timer_, &QTimer::timeout, this, &ConstraintDock::SolveFromLastResult);
   BuildUi();
 
   connect(set_, &ConstraintSet::Changed, this, [this] {
@@ -354,7 +354,7 @@ void ConstraintDock::OnHandleDragged(const Eigen::Vector3d& translation, bool fi
   set_->Replace(row, std::move(changed));
   if (final) {
     live_timer_->stop();
-    Solve();
+    SolveFromLastResult();
   } else {
     live_timer_->start();
   }
@@ -415,7 +415,11 @@ void ConstraintDock::DeleteSelected() {
   set_->Remove(row);
 }
 
-void ConstraintDock::Solve() {
+void ConstraintDock::Solve() { StartSolve(/*from_last_result=*/false); }
+
+void ConstraintDock::SolveFromLastResult() { StartSolve(/*from_last_result=*/true); }
+
+void ConstraintDock::StartSolve(bool from_last_result) {
   live_timer_->stop();
   if (input_.num_vertices() == 0) return;
   SolveLimits limits;
@@ -428,6 +432,11 @@ void ConstraintDock::Solve() {
     return;
   }
   if (weights_provider_) setup.weights.vertex_weights = weights_provider_();
+  // A result is a valid start for any constraints on the same input (Deform puts the hard
+  // vertices at their new targets itself), so the live solve does not check what it solved.
+  if (from_last_result && result_ && result_->positions.rows() == input_.num_vertices()) {
+    setup.initial_positions = result_->positions;
+  }
   runner_->Start(input_, std::move(setup));
 }
 

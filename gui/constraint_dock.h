@@ -89,8 +89,13 @@ class ConstraintDock : public QDockWidget {
   void StoreIn(formwork::Session& session) const;
 
  public Q_SLOTS:
-  /// Deforms the input with the current constraints (a running solve is superseded).
+  /// Deforms the input with the current constraints (a running solve is superseded), starting
+  /// from the input: the result does not depend on earlier solves.
   void Solve();
+  /// The live re-solve of the factor slider and the handle drag: the same deformation, but the
+  /// solver starts from the last completed result (DeformationSetup::initial_positions), so a
+  /// small change of a target costs a few iterations. Targets stay relative to the input.
+  void SolveFromLastResult();
   /// Cancels the running solve; the view keeps (or returns to) the previous result, and a
   /// slider or handle change that was not solved yet is taken back.
   void Cancel();
@@ -108,6 +113,7 @@ class ConstraintDock : public QDockWidget {
 
  private:
   void BuildUi();
+  void StartSolve(bool from_last_result);
   void RebuildTable();
   void UpdateOverlay();
   void ShowShownMesh();

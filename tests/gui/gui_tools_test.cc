@@ -35,6 +35,8 @@
 #include "constraint_dock.h"
 #include "constraint_set.h"
 #include "constraint_solver.h"
+#include "formwork/deformation.h"
+#include "formwork/deformation_setup.h"
 #include "formwork/mesh_io.h"
 #include "formwork/selection.h"
 #include "formwork/session.h"
@@ -52,10 +54,19 @@ namespace {
 
 constexpr int kViewWidth = 640;
 constexpr int kViewHeight = 480;
-// Few Gauss-Newton steps, to keep the test short. Halving a curve across bunny00 converges
-// slowly (linearly): measured length ratios 0.645 after 8 steps, 0.561 after 25; a solve is
-// deterministic, so the tolerance below is what 8 steps reach.
-constexpr int kSolveIterations = 8;
+// Why halving a curve takes many steps: the length constraint is one global residual (the
+// curve's length), and the Gauss-Newton step that meets its linearization in one go would
+// shrink the curve's short segments past zero and fold triangles, so the line search keeps a
+// half to a thirty-second of it (measured on bunny00, a curve between vertices 100 and 20000,
+// factor 0.5, weight 100: step sizes 0.5, 0.25, 0.25, 0.0625, 0.25, 0.125, ...; length ratio
+// 0.70 after 8 steps, 0.531 after 25; on this test's curve 0.645 after 8 and 0.561 after 25,
+// the step sizes of the 25 between 1/2 and 1/32). Neither the weights nor the stopping test
+// are the cause: F still falls by 0.1 % to 20 % per step, far above eps_F, and the solver stops
+// only at max_iterations. So the test runs the dock's default solve (50 iterations, what Solve
+// does unless the user changes it) and asserts what that real solve reaches: ratio 0.509.
+constexpr int kSolveIterations = 50;
+// |achieved / input length - 0.5| after that solve (deterministic; measured 0.0092).
+constexpr double kLengthTolerance = 0.02;
 
 const formwork::Mesh& Bunny() {
   static const formwork::Mesh mesh = formwork::ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/bunny00.off");
@@ -196,8 +207,10 @@ TEST(ConstraintTools, CurveDrawnByClicksWithLengthFactorHalfIsSolved) {
   const double ratio = after / before;
   std::printf("curve length: input %.6g, result %.6g, ratio %.6g (target 0.5) after %d iterations, %s\n", before,
               after, ratio, result.total_iterations, result.summary.termination.c_str());
-  EXPECT_NEAR(ratio, 0.5, 0.16);
-  EXPECT_LT(ratio, 0.7);
+  std::printf("step sizes:");
+  for (const formwork::IterationReport& r : result.summary.iterations_report) std::printf(" %g", r.step_size);
+  std::printf("\n");
+  EXPECT_NEAR(ratio, 0.5, kLengthTolerance);
 
   // The list shows the achieved value the engine measured, which is the length above.
   ASSERT_EQ(result.constraints.size(), 1u);
@@ -360,6 +373,51 @@ TEST(ConstraintTools, SliderStartsALiveSolveAndCancelKeepsThePreviousResult) {
     EXPECT_EQ(Eigen::Vector3d(p[0], p[1], p[2]), Bunny().point(v)) << "vertex " << v;
   }
   EXPECT_LT(iterations_seen, 200);
+}
+
+// The slider's live solve starts from the last result: its first iterate is that result, so its
+// initial energy is the new setup's energy there (formwork::DeformationFaceEnergies of the new
+// setup at the old positions), while Solve starts from the input.
+TEST(ConstraintTools, SliderReSolvesFromTheLastResult) {
+  Workbench bench;
+  ConstraintDock& dock = *bench.constraints;
+  ToolConstraint curve;
+  curve.control_vertices = {100, 20000};
+  curve.value = 0.9;
+  dock.constraints().Add(curve);
+  dock.SelectRow(0);
+  dock.max_iterations().setValue(4);
+  dock.Solve();
+  QTRY_VERIFY_WITH_TIMEOUT(dock.result() != nullptr && !dock.runner().running(), 600000);
+  const std::shared_ptr<const formwork::DeformationResult> first = dock.result();
+
+  // The energy the new setup (factor 0.85) has at a given set of positions.
+  const auto setup_energy = [&](const formwork::Positions& positions) {
+    formwork::Session session = formwork::NewSession("bunny00.off");
+    dock.StoreIn(session);
+    formwork::DeformationSetup setup = formwork::ParseDeformationSetup(session.setup, Bunny(), "constraints");
+    setup.weights.vertex_weights = Eigen::VectorXd::Ones(Bunny().num_vertices());
+    return formwork::DeformationFaceEnergies(Bunny(), setup, positions, formwork::testing::BuildTreePlugins())
+        .Total()
+        .sum();
+  };
+
+  dock.factor_slider().setValue(85);
+  ASSERT_DOUBLE_EQ(dock.constraints().at(0).value, 0.85);
+  QTRY_VERIFY_WITH_TIMEOUT(dock.result() != first && !dock.runner().running(), 600000);
+  const std::shared_ptr<const formwork::DeformationResult> live = dock.result();
+  const double at_first = setup_energy(first->positions);
+  const double at_input = setup_energy(Bunny().positions());
+  std::printf("factor 0.9 -> 0.85: live solve starts at F = %.9g (new setup at the 0.9 result %.9g, at the input "
+              "%.9g)\n", live->summary.initial_cost, at_first, at_input);
+  EXPECT_NEAR(live->summary.initial_cost, at_first, 1e-9 * at_first);
+  EXPECT_GT(std::abs(at_input - at_first), 1e-3 * at_first);
+  EXPECT_LT(live->summary.final_cost, live->summary.initial_cost);
+
+  // Solve (the button) starts from the input again.
+  dock.Solve();
+  QTRY_VERIFY_WITH_TIMEOUT(dock.result() != live && !dock.runner().running(), 600000);
+  EXPECT_NEAR(dock.result()->summary.initial_cost, at_input, 1e-9 * at_input);
 }
 
 }  // namespace
