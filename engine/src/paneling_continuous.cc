@@ -28,9 +28,9 @@ struct PanelUnknowns {
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
   int num_mold = 0, num_placement = 0;
-  double pose[6] = {0, 0, 0, 0, 0, 0};
-  double* mold_shape = nullptr;  // num_mold entries (shared by the mold's panels)
-  std::vector<double> placement;  // num_placement entries
+  double* pose = nullptr;          // 6 entries, zero at the start of the step
+  double* mold_shape = nullptr;    // num_mold entries (shared by the mold's panels)
+  double* placement = nullptr;     // num_placement entries
 
   // The placement for the given parameter pointers.
   bool Evaluate(const double* pose_values, const double* mold_values, const double* placement_values,
@@ -71,7 +71,7 @@ class BlockList {
     slots.panel = &panel;
     slots.pose = Add(panel.pose, 6);
     if (panel.num_mold > 0) slots.mold = Add(mold_shape, panel.num_mold);
-    if (panel.num_placement > 0) slots.placement = Add(panel.placement.data(), panel.num_placement);
+    if (panel.num_placement > 0) slots.placement = Add(panel.placement, panel.num_placement);
     return slots;
   }
   const std::vector<double*>& blocks() const { return blocks_; }
@@ -205,12 +205,34 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
   const int num_panels = state.num_segments();
   const int num_samples = network.num_samples();
 
-  std::vector<std::vector<double>> mold_shapes(state.molds.size());
-  std::vector<PanelUnknowns> panels(num_panels);
+  // Every unknown of the step lives in one buffer: [deviations d | 6 pose entries per panel |
+  // each mold's shared shape | each panel's placement]. The solver numbers its columns by block
+  // address (ceres::Problem::GetParameterBlocks), so blocks in separate heap allocations would
+  // be numbered differently from one run to the next in the same process, and the
+  // factorization's rounding, hence the iterates, with them.
+  std::vector<int> mold_sizes(state.molds.size()), placement_sizes(num_panels);
+  size_t total = static_cast<size_t>(num_samples) + 6 * static_cast<size_t>(num_panels);
   for (size_t k = 0; k < state.molds.size(); ++k) {
     const Mold& mold = state.molds[k];
-    const int num_mold = static_cast<int>(mold.shape.size()) - state.types[mold.type].type->num_placement_parameters();
-    mold_shapes[k].assign(mold.shape.data(), mold.shape.data() + num_mold);
+    mold_sizes[k] = static_cast<int>(mold.shape.size()) - state.types[mold.type].type->num_placement_parameters();
+    total += static_cast<size_t>(mold_sizes[k]);
+  }
+  for (int i = 0; i < num_panels; ++i) {
+    placement_sizes[i] = state.TypeOf(i).num_placement_parameters();
+    total += static_cast<size_t>(placement_sizes[i]);
+  }
+  std::vector<double> unknowns_storage(total, 0.0);
+  double* next = unknowns_storage.data();
+  double* const d = next;
+  std::copy(state.d.data(), state.d.data() + num_samples, d);
+  next += num_samples;
+  std::vector<PanelUnknowns> panels(num_panels);
+  for (int i = 0; i < num_panels; ++i, next += 6) panels[i].pose = next;
+  std::vector<double*> mold_shapes(state.molds.size());
+  for (size_t k = 0; k < state.molds.size(); ++k) {
+    mold_shapes[k] = next;
+    std::copy(state.molds[k].shape.data(), state.molds[k].shape.data() + mold_sizes[k], next);
+    next += mold_sizes[k];
   }
   for (int i = 0; i < num_panels; ++i) {
     const Panel& panel = state.panels[i];
@@ -218,12 +240,14 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
     unknowns.type = &state.TypeOf(i);
     unknowns.base = panel.placement.frame;
     unknowns.pivot = state.Geometry(i).barycenter;
-    unknowns.num_placement = unknowns.type->num_placement_parameters();
+    unknowns.num_placement = placement_sizes[i];
     unknowns.num_mold = static_cast<int>(panel.placement.shape.size()) - unknowns.num_placement;
-    unknowns.mold_shape = mold_shapes[panel.mold].data();
+    unknowns.mold_shape = mold_shapes[panel.mold];
     // A reused mold shares its shape; each panel starts from the mold's shared part.
-    unknowns.placement.assign(panel.placement.shape.data() + unknowns.num_mold,
-                              panel.placement.shape.data() + panel.placement.shape.size());
+    unknowns.placement = next;
+    std::copy(panel.placement.shape.data() + unknowns.num_mold,
+              panel.placement.shape.data() + panel.placement.shape.size(), next);
+    next += unknowns.num_placement;
   }
 
   ceres::Problem::Options problem_options;
@@ -232,7 +256,6 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
   std::vector<NamedResidualGroup> groups = {{"fit", {}}, {"divergence", {}}, {"kink", {}}, {"fairness", {}}, {"centering", {}}};
   const double s_fit = std::sqrt(w.fit), s_div = std::sqrt(w.div), s_kink = std::sqrt(w.kink),
                s_fair = std::sqrt(w.fair), s_cen = std::sqrt(w.cen);
-  Eigen::VectorXd& d = state.d;
   for (int l = 0; l < num_samples; ++l) {
     groups[0].residual_blocks.push_back(problem.AddResidualBlock(new FitResidual(s_fit), nullptr, &d[l]));
     const Eigen::Vector3d rest = network.rest.row(l).transpose(), normal = network.normals.row(l).transpose();
@@ -275,7 +298,7 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
     }
   }
 
-  BoundDeviations(state, &problem);  // per-sample deviation thresholds, if any
+  BoundDeviations(state, d, &problem);  // per-sample deviation thresholds, if any
 
   SolverOptions options;
   options.max_iterations = max_iterations;
@@ -289,14 +312,15 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
   report.solver_iterations = summary.iterations;
 
   // Write the unknowns back: frames, mold shapes, placements.
+  std::copy(d, d + num_samples, state.d.data());
   for (size_t k = 0; k < state.molds.size(); ++k) {
     Mold& mold = state.molds[k];
-    for (size_t j = 0; j < mold_shapes[k].size(); ++j) mold.shape[static_cast<Eigen::Index>(j)] = mold_shapes[k][j];
+    for (int j = 0; j < mold_sizes[k]; ++j) mold.shape[j] = mold_shapes[k][j];
   }
   for (int i = 0; i < num_panels; ++i) {
     PanelPlacement placement;
     const PanelUnknowns& unknowns = panels[i];
-    unknowns.Evaluate(unknowns.pose, unknowns.mold_shape, unknowns.placement.data(), &placement);
+    unknowns.Evaluate(unknowns.pose, unknowns.mold_shape, unknowns.placement, &placement);
     state.panels[i].placement = placement;
   }
   report.cost = state.TotalCost();

@@ -120,13 +120,13 @@ SampleThresholdReport MakeSampleThresholdReport(const State& state, const Soluti
   return report;
 }
 
-void BoundDeviations(State& state, ceres::Problem* problem) {
+void BoundDeviations(const State& state, double* d, ceres::Problem* problem) {
   for (int l = 0; l < state.network.num_samples(); ++l) {
     const double bound = state.targets.deviation[l];
     if (!std::isfinite(bound)) continue;
-    state.d[l] = std::clamp(state.d[l], -bound, bound);
-    problem->SetParameterLowerBound(&state.d[l], 0, -bound);
-    problem->SetParameterUpperBound(&state.d[l], 0, bound);
+    d[l] = std::clamp(d[l], -bound, bound);
+    problem->SetParameterLowerBound(&d[l], 0, -bound);
+    problem->SetParameterUpperBound(&d[l], 0, bound);
   }
 }
 

@@ -29,8 +29,9 @@ bool PanelWithinTargets(const State& state, const SolutionMeasure& measure, int 
 /// The per-sample outcome of the current solution against the targets.
 SampleThresholdReport MakeSampleThresholdReport(const State& state, const SolutionMeasure& measure);
 
-/// Bounds every d_l of `problem` (a block of one double at &state.d[l]) to |d_l| <= the
-/// sample's deviation threshold where that is finite, first clamping d_l into the bound.
-void BoundDeviations(State& state, ceres::Problem* problem);
+/// Bounds every d_l of `problem` (a block of one double at &d[l], d one entry per sample) to
+/// |d_l| <= the sample's deviation threshold where that is finite, first clamping d_l into
+/// the bound.
+void BoundDeviations(const State& state, double* d, ceres::Problem* problem);
 
 }  // namespace formwork::paneling

@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -124,6 +125,22 @@ TEST(PanelingSession, PaintedKinkThresholdsReachSolveSessionAsTheyReachTheWorkbe
   EXPECT_NEAR(kink.at("max").get<double>(), 5.0, 1e-6);
   EXPECT_NEAR(kink.at("min").get<double>(), 1.0, 1e-6);
   EXPECT_NE(WithoutSeconds(painted), WithoutSeconds(unpainted));
+}
+
+// The full interleaved mode (discrete and continuous steps) solved again in the same process
+// repeats every number: the continuous step's unknowns are numbered the same way each time
+// (they once lived in separate heap blocks, whose address order the solver's column order
+// followed, so iteration counts and panel positions changed from one solve to the next).
+TEST(PanelingSession, AFullRunRepeatsEveryNumberInTheSameProcess) {
+  Strip strip;
+  strip.session.setup = {{"mode", "full"}};
+  const nlohmann::json first = WithoutSeconds(SolveSession(strip.session, Registry(), {"strip.session.json", 2}).report);
+  ASSERT_GT(first.at("steps").size(), 1u);
+  for (int run = 0; run < 2; ++run) {
+    std::vector<std::vector<double>> scattered(64 * (run + 1), std::vector<double>(7, 1.0));  // other heap use between runs
+    Session again = strip.session;
+    EXPECT_EQ(WithoutSeconds(SolveSession(again, Registry(), {"strip.session.json", 2}).report), first) << "run " << run + 2;
+  }
 }
 
 TEST(PanelingSession, ABadThresholdFieldIsOneLineNamingTheSessionAndTheField) {
