@@ -67,7 +67,8 @@ CommandLine ParseCommandLine(int argc, char** argv) {
   const QCommandLineOption map_option(
       QStringLiteral("map"),
       QStringLiteral("Show a scalar map with its legend: kappa1, kappa2, mean, gaussian, "
-                     "kappa1_change, kappa2_change, kappa1_error, kappa2_error or field:NAME."),
+                     "kappa1_change, kappa2_change, kappa1_error, kappa2_error, energy (per face, of a solved "
+                     "mesh session), energy:TERM or field:NAME."),
       QStringLiteral("NAME"));
   parser.addOption(help_option);
   parser.addOption(map_option);
@@ -124,11 +125,14 @@ CommandLine ParseCommandLine(int argc, char** argv) {
   }
   if (parser.isSet(map_option)) {
     static const QStringList kMaps = {"kappa1", "kappa2", "mean", "gaussian", "kappa1_change",
-                                      "kappa2_change", "kappa1_error", "kappa2_error"};
+                                      "kappa2_change", "kappa1_error", "kappa2_error", "energy"};
     result.options.map = parser.value(map_option);
-    if (!kMaps.contains(result.options.map) &&
-        !(result.options.map.startsWith("field:") && result.options.map.size() > 6)) {
-      return UsageError(QStringLiteral("--map '%1' is not one of %2 or field:NAME")
+    const auto has_name_after = [&](const char* prefix) {
+      const QString p = QString::fromLatin1(prefix);
+      return result.options.map.startsWith(p) && result.options.map.size() > p.size();
+    };
+    if (!kMaps.contains(result.options.map) && !has_name_after("field:") && !has_name_after("energy:")) {
+      return UsageError(QStringLiteral("--map '%1' is not one of %2, energy:TERM or field:NAME")
                             .arg(result.options.map, kMaps.join(", ")));
     }
     if (result.options.mesh_path.isEmpty()) {

@@ -241,6 +241,21 @@ add_test(NAME gui.bad_session.missing_design
          COMMAND ${_case} --nonzero --stderr-one-line --stderr-contains roof.json
                  --absent ${_unwritten_png}
                  -- ${_gui} ${_design_session} --screenshot ${_unwritten_png})
+# --map energy needs a solved mesh session: on an unsolved one it fails and writes no
+# screenshot (stderr also holds Qt's note on XDG_RUNTIME_DIR under Xvfb); an energy map
+# without a term name is a usage error.
+add_test(NAME gui.map.energy_unsolved
+         COMMAND ${_case} --nonzero --stderr-contains "--map energy: not available"
+                 --absent ${_unwritten_png}
+                 -- ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+                    ${_gui} ${_session} --map energy --screenshot ${_unwritten_png} --size 320x240)
+set_tests_properties(gui.map.energy_unsolved PROPERTIES
+  TIMEOUT 120 RESOURCE_LOCK xvfb ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+add_test(NAME gui.usage.energy_without_term
+         COMMAND ${_case} --exit-code 2 --stderr-one-line --stderr-contains "energy:TERM"
+                 -- ${_gui} ${_session} --map energy:)
+set_tests_properties(gui.usage.energy_without_term PROPERTIES
+  TIMEOUT 60 ENVIRONMENT_MODIFICATION "DISPLAY=unset:;QT_QPA_PLATFORM=unset:")
 set_tests_properties(gui.screenshot.session PROPERTIES
   FIXTURES_REQUIRED gui_session_clean FIXTURES_SETUP gui_session_png
   TIMEOUT 120 RESOURCE_LOCK xvfb ENVIRONMENT "QT_QPA_PLATFORM=xcb")
