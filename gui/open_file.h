@@ -16,9 +16,10 @@ namespace formwork_gui {
 struct WorkbenchFile {
   formwork::Session session;
   /// Mesh sessions: the source mesh (checked against the session with CheckSessionMesh).
-  /// Image sessions: the photo triangulated with formwork::TriangulateImage's default density
-  /// and no curves (pixel coordinates, z = 0). Paneling sessions: the design's reference
-  /// surface.
+  /// Image sessions: formwork::ImageSessionMesh of the photo (default density, no curves;
+  /// pixel coordinates, z = 0), and a result stored on the solve's own triangulation (by
+  /// SolveSession: scripts, the command line) is carried over to it through the solve's
+  /// piecewise linear map. Paneling sessions: the design's reference surface.
   formwork::Mesh mesh;
   /// `path` when it is a session file, else "".
   std::string session_path;

@@ -142,6 +142,45 @@ std::pair<double, double> LineDeviation(const std::vector<Eigen::Vector2d>& poin
   return {std::sqrt(sum / points.size()), worst};
 }
 
+namespace {
+
+// The photo's triangulation for `setup`: every curve of a constraint and every pinned point
+// are constraints of it (`geometry` says where each constraint's went). Triangulation errors
+// name the constraint.
+ImageMesh TriangulateForConstraints(int width, int height, const ImageDeformationSetup& setup,
+                                    std::vector<ConstraintGeometry>* geometry) {
+  std::vector<ImageCurve> curves;
+  std::vector<Eigen::Vector2d> points;
+  std::vector<std::string> curve_labels, point_labels;
+  geometry->assign(setup.constraints.size(), ConstraintGeometry{});
+  for (size_t k = 0; k < setup.constraints.size(); ++k) {
+    const ImageConstraint& c = setup.constraints[k];
+    if (c.type == "pin") {
+      (*geometry)[k].first_point = static_cast<int>(points.size());
+      for (size_t j = 0; j < c.points.size(); ++j) {
+        points.push_back(c.points[j]);
+        point_labels.push_back(fmt::format("{} point {}", c.label, j));
+      }
+    } else if (UsesCurve(c)) {
+      (*geometry)[k].curve = static_cast<int>(curves.size());
+      curves.push_back({c.points, c.type == "area" || c.type == "triangles"});
+      curve_labels.push_back(c.label);
+    }
+  }
+  try {
+    return TriangulateImage(width, height, curves, points, setup.mesh);
+  } catch (const Error& error) {
+    RethrowWithLabels(error, curve_labels, point_labels);
+  }
+}
+
+}  // namespace
+
+ImageMesh ImageSolveMesh(int width, int height, const ImageDeformationSetup& setup) {
+  std::vector<ConstraintGeometry> geometry;
+  return TriangulateForConstraints(width, height, setup, &geometry);
+}
+
 ImageDeformationResult DeformImage(const Image& photo, const ImageDeformationSetup& setup,
                                    const PluginRegistry& registry) {
   const auto start = Clock::now();
@@ -150,32 +189,11 @@ ImageDeformationResult DeformImage(const Image& photo, const ImageDeformationSet
     throw Error("weights.curvature", "image deformation has no curvature energy (the domain is flat)");
   }
 
-  // 1. Triangulation input: every curve of a constraint, every pinned point.
-  std::vector<ImageCurve> curves;
-  std::vector<Eigen::Vector2d> points;
-  std::vector<std::string> curve_labels, point_labels;
-  std::vector<ConstraintGeometry> geometry(setup.constraints.size());
-  for (size_t k = 0; k < setup.constraints.size(); ++k) {
-    const ImageConstraint& c = setup.constraints[k];
-    if (c.type == "pin") {
-      geometry[k].first_point = static_cast<int>(points.size());
-      for (size_t j = 0; j < c.points.size(); ++j) {
-        points.push_back(c.points[j]);
-        point_labels.push_back(fmt::format("{} point {}", c.label, j));
-      }
-    } else if (UsesCurve(c)) {
-      geometry[k].curve = static_cast<int>(curves.size());
-      curves.push_back({c.points, c.type == "area" || c.type == "triangles"});
-      curve_labels.push_back(c.label);
-    }
-  }
+  // 1. The triangulation, with every constraint's curve and pinned points as constraints.
   ImageDeformationResult result;
   auto phase = Clock::now();
-  try {
-    result.mesh = TriangulateImage(photo.width, photo.height, curves, points, setup.mesh);
-  } catch (const Error& error) {
-    RethrowWithLabels(error, curve_labels, point_labels);
-  }
+  std::vector<ConstraintGeometry> geometry;
+  result.mesh = TriangulateForConstraints(photo.width, photo.height, setup, &geometry);
   result.triangulate_seconds = SecondsSince(phase);
   const Mesh& mesh = result.mesh.mesh;
   const Positions& rest = mesh.positions();

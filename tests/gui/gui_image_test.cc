@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <QAction>
 #include <QApplication>
@@ -38,11 +39,14 @@
 #include "formwork/error.h"
 #include "formwork/image.h"
 #include "formwork/image_deformation.h"
+#include "formwork/plugin_loader.h"
 #include "formwork/session.h"
+#include "formwork/session_solve.h"
 #include "image_mode_dock.h"
 #include "image_result.h"
 #include "image_view.h"
 #include "main_window.h"
+#include "open_file.h"
 #include "paint_brush.h"
 #include "screenshot.h"
 #include "tools/view_picking.h"
@@ -415,6 +419,47 @@ TEST(ImageMode, DeformStraightensTheLineKeepsThePinComparesAndExports) {
   const double psnr = 10 * std::log10(255.0 * 255.0 / (squared / exported.pixels.size()));
   std::printf("export after reopening against the engine's rendering: PSNR %.1f dB\n", psnr);
   EXPECT_GT(psnr, 25.0);
+}
+
+// A session solved by a script (SolveSession: the result on the solve's own triangulation)
+// opens in the workbench with its result carried over to the photo mesh the workbench shows:
+// where the two meshes share a rest vertex the position is the solve's own, and the window
+// shows the deformed mesh.
+TEST(ImageMode, AScriptSolvedSessionOpensWithItsResultOnTheShownMesh) {
+  QTemporaryDir folder;
+  const std::string photo = Shared().photo_path;
+  formwork::Session session = formwork::NewSession(photo);
+  session.setup = nlohmann::json::parse(R"({"constraints": [
+      {"type": "straight", "polyline": [[20, 30], [80, 42], [140, 30]]},
+      {"type": "pin", "points": [[20, 100]]}]})");
+  formwork::SolveSession(session, formwork::GlobalPluginRegistry());
+  const std::string path = folder.filePath(QStringLiteral("scripted.session.json")).toStdString();
+  formwork::WriteSession(session, path);
+
+  const formwork::Image image = formwork::ReadImage(photo);
+  const formwork::Mesh solve_mesh =
+      formwork::ImageSolveMesh(image.width, image.height, formwork::ImageSessionSetup(session, image)).mesh;
+  ASSERT_EQ(session.result->positions.rows(), solve_mesh.num_vertices());
+  const WorkbenchFile file = ReadWorkbenchFile(path);
+  ASSERT_NE(solve_mesh.num_vertices(), file.mesh.num_vertices());
+  ASSERT_TRUE(file.session.result.has_value());
+  ASSERT_EQ(file.session.result->positions.rows(), file.mesh.num_vertices());
+  int shared = 0;
+  for (int v = 0; v < file.mesh.num_vertices(); ++v) {
+    for (int w = 0; w < solve_mesh.num_vertices(); ++w) {
+      if (file.mesh.positions().row(v) != solve_mesh.positions().row(w)) continue;
+      ++shared;
+      EXPECT_NEAR((file.session.result->positions.row(v) - session.result->positions.row(w)).norm(), 0.0, 1e-9)
+          << "vertex " << v;
+    }
+  }
+  // The photo's corners and border vertices at least (66 of 192 here: the curves move the
+  // interior Steiner points).
+  EXPECT_GE(shared, 4);
+
+  MainWindow& window = *Shared().window;
+  ASSERT_TRUE(window.OpenFile(QString::fromStdString(path)));
+  EXPECT_EQ(window.document()->mesh().positions(), file.session.result->positions);
 }
 
 TEST(ImageMode, PolygonClosedByDoubleClickAndABadOneFailsWithOneLine) {

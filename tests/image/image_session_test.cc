@@ -11,6 +11,7 @@
 
 #include "build_tree_plugins.h"
 #include "formwork/image.h"
+#include "formwork/image_deformation.h"
 #include "formwork/image_mesh.h"
 #include "formwork/session.h"
 #include "formwork/session_solve.h"
@@ -56,11 +57,28 @@ double MeanAreaChange(const Session& session, const Mesh& rest, bool left) {
   return sum / count;
 }
 
-// The rest triangulation of the solve: the same setup with no iterations leaves the photo
-// where it is, and its mesh is the one the result's positions belong to.
+// The rest triangulation of the solve, the mesh the result's positions belong to.
 Mesh SolveMesh(const Session& session, const Image& photo) {
-  ImageDeformationSetup setup = ImageSessionSetup(session, photo);
-  return TriangulateImage(photo.width, photo.height, {{setup.constraints[0].points, true}}, {}, setup.mesh).mesh;
+  return ImageSolveMesh(photo.width, photo.height, ImageSessionSetup(session, photo)).mesh;
+}
+
+// ImageSolveMesh rebuilds exactly the triangulation DeformImage solved on (a pin, a line and a
+// polygon as its constraint vertices and edges), so a stored result can be matched to it.
+TEST(ImageSession, ImageSolveMeshIsTheSolvesOwnTriangulation) {
+  const TemporaryFolder folder;
+  const std::string photo_path = folder.File("photo.png");
+  const Image photo = testing::SmoothImage(kWidth, kHeight, 3);
+  WriteImage(photo, photo_path);
+  Session session = GrowingSquareSession(photo_path);
+  session.setup["constraints"].push_back({{"type", "straight"}, {"polyline", {{10, 80}, {40, 76}, {100, 82}}}});
+  session.setup["constraints"].push_back({{"type", "pin"}, {"points", {{15, 15}}}});
+  const ImageDeformationSetup setup = ImageSessionSetup(session, photo);
+  const ImageDeformationResult solved = DeformImage(photo, setup, testing::BuildTreePlugins());
+  const ImageMesh again = ImageSolveMesh(photo.width, photo.height, setup);
+  EXPECT_EQ(again.mesh.positions(), solved.mesh.mesh.positions());
+  EXPECT_EQ(again.mesh.faces(), solved.mesh.mesh.faces());
+  EXPECT_EQ(again.curve_vertices, solved.mesh.curve_vertices);
+  EXPECT_EQ(again.point_vertices, solved.mesh.point_vertices);
 }
 
 TEST(ImageSession, PaintedSalienceProtectsTheStiffSide) {

@@ -124,6 +124,12 @@ struct ImageDeformationResult {
   nlohmann::json ToJson() const;
 };
 
+/// The triangulation DeformImage solves on for `setup` on a `width` x `height` photo: the
+/// constraints' curves and pinned points are constraint edges and vertices of it. The same
+/// setup gives the same mesh, so a stored result's positions can be matched to it again.
+/// Throws formwork::Error naming the constraint whose geometry cannot be triangulated.
+ImageMesh ImageSolveMesh(int width, int height, const ImageDeformationSetup& setup);
+
 /// Triangulates, deforms and renders. `setup.salience` images are read here. Progress goes to
 /// `setup.deformation.solver.callback` (which may cancel). Throws formwork::Error for bad input.
 ImageDeformationResult DeformImage(const Image& photo, const ImageDeformationSetup& setup,
