@@ -497,12 +497,3 @@ TEST(ImageMode, PolygonClosedByDoubleClickAndABadOneFailsWithOneLine) {
 
 }  // namespace
 }  // namespace formwork_gui
-
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  QTemporaryDir settings;
-  qputenv("FORMWORK_GUI_SETTINGS_DIR", settings.path().toUtf8());
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  return RUN_ALL_TESTS();
-}

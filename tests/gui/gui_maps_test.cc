@@ -145,13 +145,3 @@ TEST(EnergyMap, IsNotOfferedWithoutAResultAndRefusedInOneLine) {
 
 }  // namespace
 }  // namespace formwork_gui
-
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  QTemporaryDir settings;
-  if (!settings.isValid()) return 1;
-  qputenv(formwork_gui::kSettingsDirVariable, settings.path().toLocal8Bit());
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  return RUN_ALL_TESTS();
-}

@@ -519,16 +519,3 @@ TEST(PanelingView, GroundPathClicksGiveVisibilityThresholds) {
 
 }  // namespace
 }  // namespace formwork_gui
-
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  // Settings of this run only: never the user's.
-  QTemporaryDir settings;
-  if (!settings.isValid()) return 1;
-  qputenv(formwork_gui::kSettingsDirVariable, settings.path().toLocal8Bit());
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  // QSignalSpy stores the stroke's vertex list.
-  qRegisterMetaType<std::vector<int>>("std::vector<int>");
-  return RUN_ALL_TESTS();
-}

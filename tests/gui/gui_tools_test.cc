@@ -422,10 +422,3 @@ TEST(ConstraintTools, SliderReSolvesFromTheLastResult) {
 
 }  // namespace
 }  // namespace formwork_gui
-
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  return RUN_ALL_TESTS();
-}

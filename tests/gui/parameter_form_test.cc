@@ -313,9 +313,3 @@ TEST(ParameterForm, DoubleSpinBoxTakesTypedExponents) {
 
 }  // namespace
 }  // namespace formwork_gui
-
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  QApplication app(argc, argv);
-  return RUN_ALL_TESTS();
-}
