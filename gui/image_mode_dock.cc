@@ -207,12 +207,24 @@ void ImageModeDock::OnDocumentReset() {
   last_result_.reset();
   photo_ = formwork::Image();
   pending_.clear();
+  opened_solve_.reset();
   if (document_.session().kind == formwork::SessionKind::kImage && document_.has_mesh()) {
     try {
       photo_ = formwork::ReadImage(document_.session().source);
       view_->SetPhoto(photo_, document_.source_mesh());
       status_->setText(tr("%1 x %2 pixels, %3 vertices. Draw constraints, then Deform.")
                            .arg(photo_.width)
+      const formwork::Positions& stored = document_.opened_image_solve_positions();
+      if (stored.rows() > 0 && document_.session().result) {
+        // The same triangulation the solve ran on: the setup rebuilds it exactly.
+        formwork::SessionSolveOptions options;
+        options.where = document_.display_path().toStdString();
+        const formwork::ImageDeformationSetup setup = formwork::ImageSessionSetup(document_.session(), photo_, options);
+        formwork::Mesh solve_mesh = formwork::ImageSolveMesh(photo_.width, photo_.height, setup).mesh;
+        if (solve_mesh.num_vertices() == stored.rows()) {
+          opened_solve_ = OpenedSolve{std::move(solve_mesh), stored, document_.session().result->positions};
+        }
+      }
                            .arg(photo_.height)
                            .arg(document_.source_mesh().num_vertices()));
     } catch (const std::exception& error) {
@@ -255,10 +267,29 @@ void ImageModeDock::OnFieldChanged(const QString& name) {
 
 void ImageModeDock::OnResultChanged() {
   const auto& result = document_.session().result;
-  if (active() && result && last_result_ && last_positions_.rows() == result->positions.rows() &&
-      last_positions_ == result->positions) {
-    // The result this dock just solved: shown on the solve's own triangulation.
-    view_->SetDeformedMesh(last_result_->mesh.mesh, last_result_->deformed);
+const formwork::Mesh* ImageModeDock::SolveMeshOfResult() const {
+  const auto& result = document_.session().result;
+  if (!active() || !result) return nullptr;
+  if (last_result_ && last_positions_.rows() == result->positions.rows() && last_positions_ == result->positions) {
+    return &last_result_->mesh.mesh;
+  }
+  if (opened_solve_ && opened_solve_->carried.rows() == result->positions.rows() &&
+      opened_solve_->carried == result->positions) {
+    return &opened_solve_->mesh;
+  }
+  return nullptr;
+}
+
+const formwork::Positions* ImageModeDock::SolvePositionsOfResult() const {
+  const formwork::Mesh* mesh = SolveMeshOfResult();
+  if (mesh == nullptr) return nullptr;
+  return last_result_ && mesh == &last_result_->mesh.mesh ? &last_result_->deformed : &opened_solve_->deformed;
+}
+
+  if (const formwork::Mesh* solve_mesh = SolveMeshOfResult()) {
+    // The result of a solve whose own triangulation is known: shown on it, its edges along
+    // the drawn curves.
+    view_->SetDeformedMesh(*solve_mesh, *SolvePositionsOfResult());
   } else if (active() && result && result->positions.rows() == document_.source_mesh().num_vertices()) {
     view_->SetDeformed(result->positions);
   } else {
@@ -556,7 +587,6 @@ void ImageModeDock::ExportImage(const QString& path) {
     formwork::WriteImage(last_result_->warp.image, target);
     return;
   }
-  // A result from a reopened session: rendered on the document's mesh.
   const formwork::ImageDeformationSetup setup = formwork::ImageSessionSetup(document_.session(), photo_);
   const formwork::ImageWarp warp = formwork::WarpImage(photo_, document_.source_mesh().positions(), result->positions,
                                                        document_.source_mesh().faces(), setup.output);
@@ -566,6 +596,15 @@ void ImageModeDock::ExportImage(const QString& path) {
 void ImageModeDock::ExportImageWithDialog() {
   const QString path = QFileDialog::getSaveFileName(this, tr("Export deformed photo"), QString(),
                                                     tr("Images (*.png *.jpg *.jpeg)"));
+  if (const formwork::Mesh* solve_mesh = SolveMeshOfResult()) {
+    // A reopened session solved elsewhere: the render DeformImage made of that solve.
+    const formwork::ImageWarp warp = formwork::WarpImage(photo_, solve_mesh->positions(), *SolvePositionsOfResult(),
+                                                         solve_mesh->faces(), setup.output);
+    formwork::WriteImage(warp.image, target);
+    return;
+  }
+  // A result without its solve's triangulation (saved by the workbench, or set by a script):
+  // rendered on the document's mesh.
   if (path.isEmpty()) return;
   try {
     ExportImage(path);

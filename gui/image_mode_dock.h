@@ -89,8 +89,11 @@ class ImageModeDock : public QWidget {
   /// The last deformation this dock ran (its own triangulation, report and rendered photo).
   std::shared_ptr<const formwork::ImageDeformationResult> last_result() const { return last_result_; }
 
-  /// Writes the deformed photo (the document's result rendered with the engine's warp and the
-  /// setup's output options) to `path` as PNG or JPEG, atomically. Throws formwork::Error
+  /// Writes the deformed photo to `path` as PNG or JPEG, atomically: the engine's rendering
+  /// (formwork::WarpImage with the setup's output options) on the solve's own triangulation
+  /// when the result on screen came from a solve in this dock or from the opened file (a
+  /// script's or the command line's solve: then the same pixels as `formwork image --out`),
+  /// else (a result saved by the workbench and reopened, or set by a script) on the shown mesh. Throws formwork::Error
   /// naming `path`: no result yet, `path` is the photo itself, or the engine's write errors.
   void ExportImage(const QString& path);
 
@@ -154,6 +157,19 @@ class ImageModeDock : public QWidget {
   std::shared_ptr<std::atomic<bool>> cancel_;
   std::shared_ptr<const formwork::ImageDeformationResult> last_result_;
   formwork::Positions last_positions_;
+  // A reopened session solved elsewhere (WorkbenchDocument::opened_image_solve_positions): the
+  // solve's triangulation rebuilt from the setup, its stored positions, and what they became on
+  // the shown mesh (while the document's result is that, the export renders with the former).
+  struct OpenedSolve {
+    formwork::Mesh mesh;
+    formwork::Positions deformed;
+    formwork::Positions carried;
+  };
+  std::optional<OpenedSolve> opened_solve_;
+  // The solve-triangulation rendering of the result on screen, if it has one: this dock's last
+  // solve or the reopened one.
+  const formwork::Mesh* SolveMeshOfResult() const;
+  const formwork::Positions* SolvePositionsOfResult() const;
 };
 
 /// Creates the image mode dock in `window` (View > Panels and Tools > Image mode show it; it

@@ -159,9 +159,6 @@ ImageView::ImageView(QWidget* parent) : MeshView(parent) {
   style->SetDefaultRenderer(renderer());
   interactor()->SetInteractorStyle(style);
 
-  texture_->InterpolateOn();
-  texture_->RepeatOff();
-  texture_->EdgeClampOn();
   SetupOverlayActor(overlay_actor_, 3.0);
   SetupOverlayActor(pending_actor_, 2.0);
   renderer()->AddActor(overlay_actor_);
@@ -179,7 +176,7 @@ ImageView::ImageView(QWidget* parent) : MeshView(parent) {
 
   vtkNew<vtkPolyDataMapper> after_mapper;
   after_actor_->SetMapper(after_mapper);
-  after_actor_->SetTexture(texture_);
+  after_actor_->SetTexture(photo_texture());
   after_actor_->GetProperty()->SetAmbient(1.0);
   after_actor_->GetProperty()->SetDiffuse(0.0);
   after_actor_->GetProperty()->SetSpecular(0.0);
@@ -201,35 +198,9 @@ void ImageView::SetPhoto(const formwork::Image& photo, const formwork::Mesh& res
   rest_mesh_ = rest;
   setup_ = nlohmann::json::object();
 
-  // The pixels as they are: texture row j is photo row j, so t = y / height maps the photo
-  // upright onto a y-down mesh without flipping anything.
-  vtkNew<vtkImageData> pixels;
-  pixels->SetDimensions(photo.width, photo.height, 1);
-  pixels->AllocateScalars(VTK_UNSIGNED_CHAR, photo.channels);
-  std::memcpy(pixels->GetScalarPointer(), photo.pixels.data(), photo.pixels.size());
-  texture_->SetInputData(pixels);
-  texture_->Modified();
-
-  vtkNew<vtkFloatArray> coordinates;
-  coordinates->SetName("photo");
-  coordinates->SetNumberOfComponents(2);
-  coordinates->SetNumberOfTuples(rest.num_vertices());
-  for (int v = 0; v < rest.num_vertices(); ++v) {
-    coordinates->SetTuple2(v, rest.positions()(v, 0) / photo.width, rest.positions()(v, 1) / photo.height);
-  }
-  poly_data()->GetPointData()->SetTCoords(coordinates);
+  // The photo's own colours on its triangulation, as the main view shows it too.
+  SetPhotoTexture(photo, rest.positions());
   rest_ = poly_data();
-  actor()->SetTexture(texture_);
-  // The photo's own colours: no shading, no tint.
-  vtkProperty* property = actor()->GetProperty();
-  property->SetColor(1.0, 1.0, 1.0);
-  property->SetAmbient(1.0);
-  property->SetDiffuse(0.0);
-  property->SetSpecular(0.0);
-  property->SetEdgeVisibility(0);
-  // The camera looks at the photo from -z, its triangles' back: the back faces must look the
-  // same as the front (the 3D view gives them a colour of their own).
-  actor()->GetBackfaceProperty()->DeepCopy(property);
 
   overlay_actor_->VisibilityOff();
   pending_actor_->VisibilityOff();
@@ -341,14 +312,9 @@ void ImageView::SetDeformedMesh(const formwork::Mesh& rest, const formwork::Posi
   deformed_ = deformed;
   vtkNew<vtkPoints> points;
   points->SetNumberOfPoints(deformed.rows());
-  vtkNew<vtkFloatArray> coordinates;
-  coordinates->SetNumberOfComponents(2);
-  coordinates->SetNumberOfTuples(deformed.rows());
-  for (Eigen::Index i = 0; i < deformed.rows(); ++i) {
-    points->SetPoint(i, deformed(i, 0), deformed(i, 1), 0.0);
-    // Each vertex shows the photo where it was before the deformation.
-    coordinates->SetTuple2(i, rest.positions()(i, 0) / photo_width_, rest.positions()(i, 1) / photo_height_);
-  }
+  for (Eigen::Index i = 0; i < deformed.rows(); ++i) points->SetPoint(i, deformed(i, 0), deformed(i, 1), 0.0);
+  // Each vertex shows the photo where it was before the deformation.
+  const vtkSmartPointer<vtkFloatArray> coordinates = PhotoTextureCoordinates(rest.positions(), photo_width_, photo_height_);
   vtkSmartPointer<vtkPolyData> data = MeshToPolyData(rest);
   data->SetPoints(points);
   data->GetPointData()->SetNormals(nullptr);

@@ -67,7 +67,8 @@ class ImageView : public MeshView {
   /// Fits the camera to the photo in the (left) viewport, keeping the 2D orientation.
   void FitCamera();
 
-  vtkTexture* texture() const { return texture_; }
+  /// The photo's texture (MeshView::photo_texture), on both sides.
+  vtkTexture* texture() const { return photo_texture(); }
   vtkRenderer* after_renderer() const { return after_renderer_; }
   vtkActor* after_actor() const { return after_actor_; }
   vtkActor* salience_actor() const { return salience_actor_; }
@@ -77,7 +78,6 @@ class ImageView : public MeshView {
   void resizeEvent(QResizeEvent* event) override;
 
  private:
-  vtkNew<vtkTexture> texture_;
   vtkNew<vtkRenderer> after_renderer_;
   vtkNew<vtkActor> after_actor_;
   vtkNew<vtkActor> overlay_actor_;

@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   if (file) {
     try {
       window.document()->Reset(std::move(file->session), std::move(file->mesh),
-                               QString::fromStdString(file->session_path));
+                               QString::fromStdString(file->session_path), std::move(file->image_solve_positions));
     } catch (const std::exception& error) {
       PrintError(error.what());
       return 1;

@@ -32,6 +32,7 @@
 
 #include "formwork/atomic_file.h"
 #include "formwork/error.h"
+#include "formwork/image.h"
 #include "formwork/mesh_io.h"
 #include "formwork/plugin_loader.h"
 #include "formwork/version.h"
@@ -566,6 +567,16 @@ bool MainWindow::ShowMap(const QString& id) {
 
 void MainWindow::OnRangeChanged(MapRange range) {
   if (current_map_.isEmpty()) return;
+  if (document_->session().kind == formwork::SessionKind::kImage && document_->has_mesh()) {
+    // The photo on its triangulation, as the image mode's view shows it (the shown mesh is the
+    // deformed one when there is a result: the photo then appears deformed).
+    try {
+      view_->SetPhotoTexture(formwork::ReadImage(document_->session().source), document_->source_mesh().positions());
+      view_->ResetView();  // upright
+    } catch (const std::exception& error) {
+      statusBar()->showMessage(QString::fromStdString(error.what()), kStatusMessageMs);
+    }
+  }
   view_->SetScalarRange(range);
   histogram_->SetData(current_values_, range, view_->lookup_table());
 }

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <vtkCamera.h>
@@ -44,6 +45,17 @@ constexpr char kMapArrayName[] = "formwork_map";
 constexpr int kStripeTexels = 32;
 
 }  // namespace
+
+vtkSmartPointer<vtkFloatArray> PhotoTextureCoordinates(const formwork::Positions& rest, int width, int height) {
+  auto coordinates = vtkSmartPointer<vtkFloatArray>::New();
+  coordinates->SetName("photo");
+  coordinates->SetNumberOfComponents(2);
+  coordinates->SetNumberOfTuples(rest.rows());
+  for (Eigen::Index v = 0; v < rest.rows(); ++v) {
+    coordinates->SetTuple2(v, rest(v, 0) / width, rest(v, 1) / height);
+  }
+  return coordinates;
+}
 
 MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   setMinimumSize(64, 48);
@@ -88,6 +100,9 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
   stripe_texture_->RepeatOn();
   stripe_texture_->InterpolateOn();
   stripe_texture_->SetColorModeToDirectScalars();
+  photo_texture_->InterpolateOn();
+  photo_texture_->RepeatOff();
+  photo_texture_->EdgeClampOn();
 
   scalar_bar_->SetOrientationToVertical();
   scalar_bar_->SetNumberOfLabels(5);
@@ -115,6 +130,7 @@ MeshView::MeshView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
 
 void MeshView::SetMesh(const formwork::Mesh& mesh, bool reset_camera) {
   poly_data_ = MeshToPolyData(mesh);
+  photo_coordinates_ = vtkSmartPointer<vtkFloatArray>();
   vertex_normals_ = poly_data_->GetPointData()->GetNormals();
   mapper_->SetInputData(poly_data_);
   actor_->VisibilityOn();
@@ -141,11 +157,32 @@ void MeshView::UpdatePositions(const formwork::Mesh& mesh) {
   Redraw();
 }
 
+void MeshView::SetPhotoTexture(const formwork::Image& photo, const formwork::Positions& rest) {
+  if (!poly_data_ || rest.rows() != poly_data_->GetNumberOfPoints() || photo.width <= 0 || photo.height <= 0) {
+    throw formwork::Error("photo texture", "the rest positions or the photo do not fit the mesh on screen");
+  }
+  vtkNew<vtkImageData> pixels;
+  pixels->SetDimensions(photo.width, photo.height, 1);
+  pixels->AllocateScalars(VTK_UNSIGNED_CHAR, photo.channels);
+  std::memcpy(pixels->GetScalarPointer(), photo.pixels.data(), photo.pixels.size());
+  photo_texture_->SetInputData(pixels);
+  photo_texture_->Modified();
+  photo_coordinates_ = PhotoTextureCoordinates(rest, photo.width, photo.height);
+  UpdateSurfaceLook();
+  Redraw();
+}
+
 void MeshView::ResetView() {
   vtkCamera* camera = renderer_->GetActiveCamera();
   camera->SetFocalPoint(0.0, 0.0, 0.0);
-  camera->SetPosition(0.0, 0.0, 1.0);
-  camera->SetViewUp(0.0, 1.0, 0.0);
+  if (has_photo_texture()) {
+    // A photo's pixel coordinates run y down: seen from -z with y down it is upright.
+    camera->SetPosition(0.0, 0.0, -1.0);
+    camera->SetViewUp(0.0, -1.0, 0.0);
+  } else {
+    camera->SetPosition(0.0, 0.0, 1.0);
+    camera->SetViewUp(0.0, 1.0, 0.0);
+  }
   // ResetCamera keeps the direction and moves the camera back until the bounding sphere of the
   // visible props fits the view angle; it also resets the clipping range.
   renderer_->ResetCamera();
@@ -244,8 +281,20 @@ void MeshView::UpdateSurfaceLook() {
   }
   property->SetEdgeVisibility(wireframe_ ? 1 : 0);
   const bool map_visible = showing_scalars_ && !reflection_lines_;
+  const bool photo_visible = has_photo_texture() && !map_visible && !reflection_lines_;
   mapper_->SetScalarVisibility(map_visible ? 1 : 0);
-  if (map_visible || reflection_lines_) {
+  // The photo is lit by nothing: its pixels are the colours (the back too, since a y-down
+  // photo may face away from the camera). Otherwise the lit clay of the constructor.
+  vtkProperty* back = actor_->GetBackfaceProperty();
+  property->SetAmbient(photo_visible ? 1.0 : 0.08);
+  property->SetDiffuse(photo_visible ? 0.0 : 0.85);
+  back->SetAmbient(property->GetAmbient());
+  back->SetDiffuse(property->GetDiffuse());
+  if (photo_visible) {
+    if (poly_data_) poly_data_->GetPointData()->SetTCoords(photo_coordinates_);
+    property->SetColor(1.0, 1.0, 1.0);
+    property->SetSpecular(0.0);
+  } else if (map_visible || reflection_lines_) {
     property->SetColor(1.0, 1.0, 1.0);
     // Less specular light on a map, so highlights do not read as high values.
     property->SetSpecular(reflection_lines_ ? 0.30 : 0.12);
@@ -253,7 +302,15 @@ void MeshView::UpdateSurfaceLook() {
     property->SetColor(kSurfaceColor[0], kSurfaceColor[1], kSurfaceColor[2]);
     property->SetSpecular(0.30);
   }
-  actor_->SetTexture(reflection_lines_ ? stripe_texture_.GetPointer() : nullptr);
+  if (photo_visible) {
+    back->SetColor(1.0, 1.0, 1.0);
+    back->SetSpecular(0.0);
+  } else {
+    back->SetColor(kBackFaceColor[0], kBackFaceColor[1], kBackFaceColor[2]);
+    back->SetSpecular(0.10);
+  }
+  actor_->SetTexture(reflection_lines_ ? stripe_texture_.GetPointer()
+                                      : photo_visible ? photo_texture_.GetPointer() : nullptr);
   scalar_bar_->SetVisibility(map_visible ? 1 : 0);
 }
 
@@ -262,7 +319,8 @@ void MeshView::UpdateReflectionCoordinates() {
   vtkCamera* camera = renderer_->GetActiveCamera();
   if (camera->GetMTime() == reflection_camera_time_ &&
       poly_data_->GetPoints()->GetMTime() == reflection_geometry_time_ &&
-      poly_data_->GetPointData()->GetTCoords() != nullptr) {
+      poly_data_->GetPointData()->GetTCoords() != nullptr &&
+      poly_data_->GetPointData()->GetTCoords() != photo_coordinates_.Get()) {
     return;
   }
   reflection_camera_time_ = camera->GetMTime();

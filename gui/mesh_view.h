@@ -10,6 +10,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
 #include <vtkDataArray.h>
+#include <vtkFloatArray.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -19,6 +20,7 @@
 #include <vtkTexture.h>
 
 #include "color_map.h"
+#include "formwork/image.h"
 #include "formwork/mesh.h"
 
 namespace formwork_gui {
@@ -30,6 +32,11 @@ enum class Shading {
 
 /// What a scalar map is defined on.
 enum class MapDomain { kVertex, kFace };
+
+/// Texture coordinates of `rest`'s vertices (pixel coordinates) on a `width` x `height`
+/// photo: (x / width, y / height). Texture row j is photo row j, so a y-down mesh shows the
+/// photo upright without flipping anything.
+vtkSmartPointer<vtkFloatArray> PhotoTextureCoordinates(const formwork::Positions& rest, int width, int height);
 
 class MeshView : public QVTKOpenGLNativeWidget {
   Q_OBJECT
@@ -45,8 +52,18 @@ class MeshView : public QVTKOpenGLNativeWidget {
   void UpdatePositions(const formwork::Mesh& mesh);
   bool has_mesh() const { return has_mesh_; }
 
-  /// Looks at the mesh from the front (down -z, y up) from a distance at which its bounding
-  /// sphere fills the view.
+  /// Shows `photo` on the surface: each vertex shows the photo where it lies in `rest` (`#V x
+  /// 3`, pixel coordinates; texture coordinates PhotoTextureCoordinates), in the photo's own
+  /// colours without shading, front and back alike, whenever no map and no reflection lines
+  /// are drawn. New positions (UpdatePositions) keep the coordinates, so a deformed mesh shows
+  /// the deformed photo. SetMesh drops the photo. Throws formwork::Error "photo texture: ..."
+  /// when `rest` does not have the shown mesh's vertex count.
+  void SetPhotoTexture(const formwork::Image& photo, const formwork::Positions& rest);
+  bool has_photo_texture() const { return photo_coordinates_.Get() != nullptr; }
+  vtkTexture* photo_texture() const { return photo_texture_; }
+
+  /// Looks at the mesh from the front (down -z, y up; with a photo texture from -z with y down,
+  /// so the photo is upright) from a distance at which its bounding sphere fills the view.
   void ResetView();
 
   void SetShading(Shading shading);
@@ -105,6 +122,9 @@ class MeshView : public QVTKOpenGLNativeWidget {
   vtkNew<vtkActor> actor_;
   vtkNew<vtkScalarBarActor> scalar_bar_;
   vtkNew<vtkTexture> stripe_texture_;
+  vtkNew<vtkTexture> photo_texture_;
+  // The photo's texture coordinates of the shown mesh (null: no photo).
+  vtkSmartPointer<vtkFloatArray> photo_coordinates_;
   vtkSmartPointer<vtkPolyData> poly_data_;
   // The angle-weighted vertex normals: the point normals in smooth shading, and what the
   // reflection lines reflect about in both modes.

@@ -31,6 +31,7 @@ void MapImageResultToSessionMesh(WorkbenchFile& file, const formwork::Image& pho
   const formwork::ImageDeformationSetup setup = formwork::ImageSessionSetup(file.session, photo, options);
   const formwork::Mesh solve_mesh = formwork::ImageSolveMesh(photo.width, photo.height, setup).mesh;
   if (positions.rows() != solve_mesh.num_vertices() || positions.cols() != 3) return;
+  file.image_solve_positions = positions;
   positions = MapThroughDeformation(file.mesh.positions(), solve_mesh.positions(), positions, solve_mesh.faces());
 }
 

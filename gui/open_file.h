@@ -21,6 +21,10 @@ struct WorkbenchFile {
   /// SolveSession: scripts, the command line) is carried over to it through the solve's
   /// piecewise linear map. Paneling sessions: the design's reference surface.
   formwork::Mesh mesh;
+  /// Image sessions whose stored result lies on the solve's own triangulation: those positions
+  /// as the file holds them (`#V_solve x 3`, ImageSolveMesh of the setup), before they were
+  /// carried over to `mesh`; empty otherwise. Exporting renders with them, as the engine does.
+  formwork::Positions image_solve_positions;
   /// `path` when it is a session file, else "".
   std::string session_path;
 };

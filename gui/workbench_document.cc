@@ -22,7 +22,7 @@ WorkbenchDocument::WorkbenchDocument(QObject* parent)
     : QObject(parent), undo_stack_(new QUndoStack(this)) {}
 
 void WorkbenchDocument::Reset(formwork::Session session, formwork::Mesh source_mesh,
-                              const QString& session_path) {
+                              const QString& session_path, formwork::Positions image_solve_positions) {
   // Check everything before replacing anything, so a failure keeps the old document.
   const std::string where =
       session_path.isEmpty() ? session.source : session_path.toStdString();
@@ -44,6 +44,7 @@ void WorkbenchDocument::Reset(formwork::Session session, formwork::Mesh source_m
   session_ = std::move(session);
   source_mesh_ = std::move(source_mesh);
   session_path_ = session_path;
+  opened_image_solve_positions_ = std::move(image_solve_positions);
   selected_vertices_.clear();
   UpdateShownMesh();
   undo_stack_->clear();
@@ -54,7 +55,8 @@ void WorkbenchDocument::Reset(formwork::Session session, formwork::Mesh source_m
 
 void WorkbenchDocument::Open(const QString& path) {
   WorkbenchFile file = ReadWorkbenchFile(path.toStdString());
-  Reset(std::move(file.session), std::move(file.mesh), QString::fromStdString(file.session_path));
+  Reset(std::move(file.session), std::move(file.mesh), QString::fromStdString(file.session_path),
+        std::move(file.image_solve_positions));
 }
 
 void WorkbenchDocument::SaveAs(const QString& path) {

@@ -53,7 +53,10 @@ class WorkbenchDocument : public QObject {
   /// the design's reference surface), `session_path` the session file it came from ("" for a
   /// session made from a plain input file). Clears the selection and the undo stack (clean).
   /// Throws formwork::Error naming the session when its fields or result do not fit the mesh.
-  void Reset(formwork::Session session, formwork::Mesh source_mesh, const QString& session_path);
+  /// `image_solve_positions`: WorkbenchFile::image_solve_positions of the file opened (empty
+  /// for anything else).
+  void Reset(formwork::Session session, formwork::Mesh source_mesh, const QString& session_path,
+             formwork::Positions image_solve_positions = {});
 
   /// Reads `path` (a session file, mesh, photo or paneling design; see ReadWorkbenchFile) and
   /// Resets to it. Throws formwork::Error (one line, naming the file) and keeps the current
@@ -72,6 +75,11 @@ class WorkbenchDocument : public QObject {
   /// The mesh to show: the source mesh moved to the result's positions when the session has a
   /// mesh result, else the source mesh.
   const formwork::Mesh& mesh() const { return shown_mesh_; }
+  /// An image session opened from a file whose result lies on the solve's own triangulation
+  /// (solved by a script or the command line): those positions as stored (`#V_solve x 3`;
+  /// session().result holds them carried over to mesh()). Empty for every other document. It
+  /// describes the file as opened, not an edit: undo and redo leave it alone.
+  const formwork::Positions& opened_image_solve_positions() const { return opened_image_solve_positions_; }
   /// The session file ("" until saved or when opened from a plain input file).
   const QString& session_path() const { return session_path_; }
   /// The file the user opened: the session file if any, else the source.
@@ -127,6 +135,7 @@ class WorkbenchDocument : public QObject {
   formwork::Mesh source_mesh_;
   formwork::Mesh shown_mesh_;
   QString session_path_;
+  formwork::Positions opened_image_solve_positions_;
   std::vector<int> selected_vertices_;
   QUndoStack* undo_stack_;
 };

@@ -143,7 +143,8 @@ vtk_module_autoinit(TARGETS gui_image_test MODULES ${_vtk_modules})
 # The deformation needs these energy blocks, built against this engine.
 add_dependencies(gui_image_test energy_conformal energy_areal energy_position energy_path_curvature
                  energy_length energy_area)
-add_test(NAME gui.image.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_image_pngs} WORKING_DIRECTORY ${_image_shots})
+add_test(NAME gui.image.clean COMMAND ${CMAKE_COMMAND} -E rm -f ${_image_pngs} image_central.png
+         WORKING_DIRECTORY ${_image_shots})
 add_test(NAME gui.image
          COMMAND ${FORMWORK_XVFB_RUN} -a -s "-screen 0 1280x800x24"
                  $<TARGET_FILE:gui_image_test> --gtest_color=no)
@@ -158,6 +159,11 @@ foreach(_png IN LISTS _image_pngs)
                    --size 640x480 --min-colours 100 --min-mesh-fraction 0.05)
   set_tests_properties(gui.image.check.${_png} PROPERTIES FIXTURES_REQUIRED gui_image_png TIMEOUT 60)
 endforeach()
+# The main window's own view with the photo textured (its size is the window's layout's).
+add_test(NAME gui.image.check.image_central.png
+         COMMAND ${_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshot.py ${_image_shots}/image_central.png
+                 --min-colours 100 --min-mesh-fraction 0.05)
+set_tests_properties(gui.image.check.image_central.png PROPERTIES FIXTURES_REQUIRED gui_image_png TIMEOUT 60)
 
 # The paneling view (gui_paneling_test.cc) on a small design the test writes: a run through the
 # dock with its signals, panel types and molds as drawn, the mold-reuse histogram, sample maps,

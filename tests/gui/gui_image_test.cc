@@ -39,6 +39,7 @@
 #include "formwork/error.h"
 #include "formwork/image.h"
 #include "formwork/image_deformation.h"
+#include "formwork/mesh_io.h"
 #include "formwork/plugin_loader.h"
 #include "formwork/session.h"
 #include "formwork/session_solve.h"
@@ -460,6 +461,103 @@ TEST(ImageMode, AScriptSolvedSessionOpensWithItsResultOnTheShownMesh) {
   MainWindow& window = *Shared().window;
   ASSERT_TRUE(window.OpenFile(QString::fromStdString(path)));
   EXPECT_EQ(window.document()->mesh().positions(), file.session.result->positions);
+
+  // Export renders on the solve's own triangulation, as `formwork image PHOTO --constraints
+  // SETUP --out` does: the engine's DeformImage of the same setup, pixel for pixel.
+  auto* dock = window.findChild<ImageModeDock*>();
+  ASSERT_NE(dock, nullptr);
+  ASSERT_TRUE(dock->active());
+  const std::string exported_path = folder.filePath(QStringLiteral("exported.png")).toStdString();
+  dock->ExportImage(QString::fromStdString(exported_path));
+  const formwork::Image exported = formwork::ReadImage(exported_path);
+  const formwork::Image engine =
+      formwork::DeformImage(image, formwork::ImageSessionSetup(session, image), formwork::GlobalPluginRegistry()).warp.image;
+  ASSERT_EQ(exported.width, engine.width);
+  ASSERT_EQ(exported.height, engine.height);
+  ASSERT_EQ(exported.channels, engine.channels);
+  size_t differing = 0;
+  for (size_t i = 0; i < engine.pixels.size(); ++i) differing += exported.pixels[i] != engine.pixels[i];
+  std::printf("export of the script-solved session against DeformImage's rendering: %zu of %zu bytes differ\n",
+              differing, engine.pixels.size());
+  EXPECT_EQ(differing, 0u);
+  // The compare view shows the same triangulation.
+  EXPECT_EQ(vtkPolyData::SafeDownCast(dock->view().after_actor()->GetMapper()->GetInput())->GetNumberOfPoints(),
+            solve_mesh.num_vertices());
+  // With another result on screen (here none) the stored solve is not exported; undo brings
+  // the opened result back, and with it the same export.
+  window.document()->Push(new SetResultCommand(window.document(), std::nullopt, "clear"));
+  EXPECT_THROW(dock->ExportImage(QString::fromStdString(exported_path)), formwork::Error);
+  window.document()->undo_stack()->undo();
+  dock->ExportImage(QString::fromStdString(exported_path));
+  EXPECT_EQ(formwork::ReadImage(exported_path).pixels, engine.pixels);
+}
+
+// The main window's own view shows an image session's photo textured too (the image mode's
+// view is only one of the two): the texture is the photo, each vertex's texture coordinates
+// are its rest position over the photo's size, also after a deformation moved the vertices,
+// and the reflection lines or a map take the photo's place while they are on.
+TEST(ImageMode, TheCentralViewShowsThePhotoTextured) {
+  Bench bench;
+  MeshView& central = *bench.window.view();
+  ASSERT_NE(central.photo_texture(), nullptr);
+  EXPECT_EQ(central.actor()->GetTexture(), central.photo_texture());
+  auto* pixels = vtkImageData::SafeDownCast(central.photo_texture()->GetInput());
+  ASSERT_NE(pixels, nullptr);
+  int dims[3];
+  pixels->GetDimensions(dims);
+  EXPECT_EQ(dims[0], kPhotoWidth);
+  EXPECT_EQ(dims[1], kPhotoHeight);
+  const formwork::Mesh& mesh = bench.document().source_mesh();
+  const auto check_coordinates = [&] {
+    vtkDataArray* tcoords = central.poly_data()->GetPointData()->GetTCoords();
+    ASSERT_NE(tcoords, nullptr);
+    ASSERT_EQ(tcoords->GetNumberOfTuples(), mesh.num_vertices());
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      ASSERT_NEAR(tcoords->GetComponent(v, 0), mesh.positions()(v, 0) / kPhotoWidth, 1e-6) << v;
+      ASSERT_NEAR(tcoords->GetComponent(v, 1), mesh.positions()(v, 1) / kPhotoHeight, 1e-6) << v;
+    }
+  };
+  check_coordinates();
+  // Upright: photo x to the right and y down on screen, as in the image mode's view.
+  central.ResetView();
+  const auto on_screen = [&](double x, double y) {
+    formwork::Positions point(1, 3);
+    point << x, y, 0.0;
+    const ProjectedVertices projected = ProjectToWidget(central, point);
+    return Eigen::Vector2d(projected.xy(0, 0), projected.xy(0, 1));
+  };
+  EXPECT_LT(on_screen(10, 60).x(), on_screen(150, 60).x());
+  EXPECT_LT(on_screen(80, 10).y(), on_screen(80, 110).y());
+  const std::string path = ShotPath("image_central.png");
+  SaveScreenshot(central, QString::fromStdString(path));
+  ASSERT_FALSE(QImage(QString::fromStdString(path)).isNull());
+
+  // A result moves the vertices; the texture coordinates stay those of the rest positions.
+  formwork::SessionResult moved;
+  moved.positions = mesh.positions();
+  moved.positions.col(0) *= 0.8;
+  bench.document().Push(new SetResultCommand(&bench.document(), moved, "squeeze"));
+  double p[3];
+  central.poly_data()->GetPoint(5, p);
+  EXPECT_DOUBLE_EQ(p[0], moved.positions(5, 0));
+  EXPECT_EQ(central.actor()->GetTexture(), central.photo_texture());
+  check_coordinates();
+
+  // Reflection lines replace the photo while they are on.
+  bench.window.reflection_action()->setChecked(true);
+  EXPECT_EQ(central.actor()->GetTexture(), central.reflection_texture());
+  bench.window.reflection_action()->setChecked(false);
+  EXPECT_EQ(central.actor()->GetTexture(), central.photo_texture());
+  check_coordinates();
+  bench.document().undo_stack()->undo();
+
+  // A mesh session shows no photo.
+  QTemporaryDir folder;
+  const QString mesh_path = folder.filePath(QStringLiteral("flat.off"));
+  formwork::WriteMesh(mesh, mesh_path.toStdString());
+  ASSERT_TRUE(bench.window.OpenFile(mesh_path));
+  EXPECT_FALSE(central.has_photo_texture());
+  EXPECT_EQ(central.actor()->GetTexture(), nullptr);
 }
 
 TEST(ImageMode, PolygonClosedByDoubleClickAndABadOneFailsWithOneLine) {
