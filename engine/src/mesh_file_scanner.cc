@@ -2,8 +2,10 @@
 // Line-level checks of OFF, OBJ, PLY and STL files (see mesh_file_scanner.h for why).
 #include "mesh_file_scanner.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -255,6 +257,29 @@ int PlyTypeSize(const std::string& type) {
   return it == kSizes.end() ? -1 : it->second;
 }
 
+// One binary PLY scalar of `type` (a name PlyTypeSize knows) at `data`, as a double.
+double BinaryPlyValue(const char* data, const std::string& type, bool big_endian) {
+  const int size = PlyTypeSize(type);
+  char raw[8] = {};
+  std::memcpy(raw, data, static_cast<size_t>(size));
+  const std::uint16_t probe = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &probe, 1);
+  if (big_endian == (first == 1)) std::reverse(raw, raw + size);  // file order != host order
+  auto as = [&raw](auto value) {
+    std::memcpy(&value, raw, sizeof(value));
+    return static_cast<double>(value);
+  };
+  if (type == "double" || type == "float64") return as(double{});
+  if (type == "float" || type == "float32") return as(float{});
+  if (type == "char" || type == "int8") return as(std::int8_t{});
+  if (type == "uchar" || type == "uint8") return as(std::uint8_t{});
+  if (type == "short" || type == "int16") return as(std::int16_t{});
+  if (type == "ushort" || type == "uint16") return as(std::uint16_t{});
+  if (type == "int" || type == "int32") return as(std::int32_t{});
+  return as(std::uint32_t{});
+}
+
 ScannedElements ScanPly(const std::string& path, const std::string& contents) {
   ScannedElements scanned;
   const size_t header_end = contents.find("end_header");
@@ -266,7 +291,14 @@ ScannedElements ScanPly(const std::string& path, const std::string& contents) {
   const size_t body_begin = contents.find('\n', header_end);
   const int header_lines = static_cast<int>(std::count(contents.begin(), contents.begin() + header_end, '\n')) + 1;
 
-  struct Element { std::string name; long count; int stride; bool fixed; std::vector<std::string> properties; };
+  struct Element {
+    std::string name;
+    long count;
+    int stride;
+    bool fixed;
+    std::vector<std::string> properties;
+    std::vector<std::string> types;  ///< per property; the count type for lists
+  };
   std::vector<Element> elements;
   std::string format;
   const TextLines header = SplitLines(contents.substr(0, header_end), false);
@@ -278,18 +310,20 @@ ScannedElements ScanPly(const std::string& path, const std::string& contents) {
     } else if (tokens[0] == "element" && tokens.size() >= 3) {
       const long count = ParseInteger(tokens[2], where, "element count");
       if (count < 0) throw Error(where, "negative element count");
-      elements.push_back({tokens[1], count, 0, true, {}});
+      elements.push_back({tokens[1], count, 0, true, {}, {}});
     } else if (tokens[0] == "property" && !elements.empty()) {
       Element& e = elements.back();
       if (tokens.size() >= 5 && tokens[1] == "list") {
         e.fixed = false;
         e.stride += PlyTypeSize(tokens[2]) + 3 * PlyTypeSize(tokens[3]);  // a triangle at least
         e.properties.push_back(tokens[4]);
+        e.types.push_back(tokens[2]);
       } else if (tokens.size() >= 3) {
         const int size = PlyTypeSize(tokens[1]);
         if (size < 0) throw Error(where, fmt::format("unknown PLY property type '{}'", tokens[1]));
         e.stride += size;
         e.properties.push_back(tokens[2]);
+        e.types.push_back(tokens[1]);
       }
     }
   }
@@ -312,6 +346,37 @@ ScannedElements ScanPly(const std::string& path, const std::string& contents) {
       throw Error(path, fmt::format("truncated: the header declares {} vertices and {} faces "
                                     "(at least {} bytes), the body has {} bytes",
                                     nv, nf, minimum, contents.size() - body));
+    }
+    // OpenMesh's binary PLY reader converts coordinates to float32; read them here in the
+    // file's own precision. Possible when every element up to the vertices has a fixed size.
+    size_t offset = body;
+    for (const auto& e : elements) {
+      if (!e.fixed) break;
+      if (e.name != "vertex") {
+        offset += static_cast<size_t>(e.count) * e.stride;
+        continue;
+      }
+      int coordinate_offset[3] = {-1, -1, -1};
+      std::string coordinate_type[3];
+      for (size_t p = 0, at = 0; p < e.properties.size(); at += PlyTypeSize(e.types[p]), ++p) {
+        const std::string& name = e.properties[p];
+        if (name == "x" || name == "y" || name == "z") {
+          coordinate_offset[name[0] - 'x'] = static_cast<int>(at);
+          coordinate_type[name[0] - 'x'] = e.types[p];
+        }
+      }
+      const bool big_endian = format == "binary_big_endian";
+      scanned.vertex_positions.reserve(static_cast<size_t>(e.count));
+      for (long v = 0; v < e.count; ++v) {
+        Eigen::Vector3d position = Eigen::Vector3d::Zero();
+        for (int c = 0; c < 3; ++c) {
+          if (coordinate_offset[c] < 0) continue;
+          position[c] = BinaryPlyValue(contents.data() + offset + static_cast<size_t>(v) * e.stride +
+                                           coordinate_offset[c], coordinate_type[c], big_endian);
+        }
+        scanned.vertex_positions.push_back(position);
+      }
+      break;
     }
     return scanned;
   }

@@ -17,8 +17,9 @@ struct ScannedElements {
   int num_polygons = -1;
   std::vector<int> vertex_lines;  ///< per vertex, 1-based (empty for binary)
   std::vector<int> polygon_lines; ///< per polygon as in the file, before triangulation
-  /// Text formats except STL: the coordinates at full double precision. OpenMesh's readers
-  /// parse into single precision, which would lose digits of meshes Formwork wrote itself.
+  /// Text formats except STL, and binary PLY whose elements up to the vertices have a fixed
+  /// size: the coordinates in the file's own precision. OpenMesh's readers parse into single
+  /// precision, which would lose digits of meshes Formwork wrote itself.
   std::vector<Eigen::Vector3d> vertex_positions;
 };
 

@@ -16,6 +16,7 @@
 #include "formwork/atomic_file.h"
 #include "formwork/error.h"
 #include "mesh_file_scanner.h"
+#include "mesh_file_writer.h"
 
 namespace formwork {
 
@@ -234,40 +235,34 @@ void WriteMesh(const Mesh& mesh, const std::string& path, const MeshWriteOptions
   if (fs::exists(path, error) && !options.allow_overwrite) {
     throw Error(path, "the file exists; refusing to overwrite it (allow overwriting to replace it)");
   }
-  TriMesh copy = mesh.om();
-  OpenMesh::IO::Options write_options;
-  if (options.binary && (format == MeshFormat::kPly || format == MeshFormat::kStl)) {
-    write_options += OpenMesh::IO::Options::Binary;
+  if (format == MeshFormat::kStl) {
+    // STL holds float32 by specification (binary) and OpenMesh reads ASCII STL as float32
+    // too, so OpenMesh's writer loses nothing a reader could keep. The temporary keeps the
+    // extension (WriteFileAtomically's naming): OpenMesh picks the writer by it.
+    OpenMesh::IO::Options write_options;
+    if (options.binary) write_options += OpenMesh::IO::Options::Binary;
+    WriteFileAtomically(path, [&](const std::string& temporary) {
+      if (!OpenMesh::IO::write_mesh(mesh.om(), temporary, write_options, 9)) {
+        throw Error(path, "writing the mesh failed");
+      }
+    });
+    return;
   }
-  std::vector<OpenMesh::VPropHandleT<double>> vertex_properties;
-  std::vector<OpenMesh::FPropHandleT<double>> face_properties;
-  if (options.write_attributes && format == MeshFormat::kPly) {
-    for (const auto& name : mesh.VertexAttributeNames()) {
-      OpenMesh::VPropHandleT<double> handle;
-      copy.add_property(handle, name);
-      copy.property(handle).set_persistent(true);
-      const Eigen::VectorXd& values = mesh.VertexAttribute(name);
-      for (const auto vh : copy.vertices()) copy.property(handle, vh) = values[vh.idx()];
-      vertex_properties.push_back(handle);
-    }
-    for (const auto& name : mesh.FaceAttributeNames()) {
-      OpenMesh::FPropHandleT<double> handle;
-      copy.add_property(handle, name);
-      copy.property(handle).set_persistent(true);
-      const Eigen::VectorXd& values = mesh.FaceAttribute(name);
-      for (const auto fh : copy.faces()) copy.property(handle, fh) = values[fh.idx()];
-      face_properties.push_back(handle);
-    }
-    if (!vertex_properties.empty() || !face_properties.empty()) {
-      write_options += OpenMesh::IO::Options::Custom;
-    }
-  }
-  // The temporary keeps the extension (WriteFileAtomically's naming): OpenMesh picks the
-  // writer by it. 17 digits print the float32 OpenMesh writes without adding further rounding.
+  // OFF, OBJ and PLY in double precision (mesh_file_writer.h): OpenMesh's writers would round
+  // every coordinate to float32.
   WriteFileAtomically(path, [&](const std::string& temporary) {
-    if (!OpenMesh::IO::write_mesh(copy, temporary, write_options, 17)) {
-      throw Error(path, "writing the mesh failed");
+    std::ofstream out(temporary, std::ios::binary);
+    if (!out) throw Error(path, "cannot open a temporary file next to it for writing");
+    switch (format) {
+      case MeshFormat::kOff: internal::WriteOffFile(out, mesh); break;
+      case MeshFormat::kObj: internal::WriteObjFile(out, mesh); break;
+      case MeshFormat::kPly:
+        internal::WritePlyFile(out, mesh, options.binary, options.write_attributes);
+        break;
+      case MeshFormat::kStl: break;  // handled above
     }
+    out.close();
+    if (!out) throw Error(path, "writing the mesh failed (disk full or the folder not writable?)");
   });
 }
 

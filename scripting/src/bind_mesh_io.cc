@@ -83,7 +83,8 @@ Raises:
       py::arg("write_attributes") = true, R"doc(
 Writes a mesh; the format (.off .obj .ply .stl) follows the extension. The file is written
 next to `path` under a temporary name and then renamed, so a failed write never leaves a
-partial file.
+partial file. OFF, OBJ and PLY keep every coordinate exactly (read_mesh returns the same
+doubles); STL stores float32.
 
 Args:
     mesh: the formwork.Mesh to write.

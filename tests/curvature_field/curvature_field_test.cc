@@ -563,8 +563,8 @@ TEST(CurvatureField, PlyExportListsTheAttributesAndReadsBack) {
     std::vector<double> values;
     for (double x; row >> x;) values.push_back(x);
     ASSERT_EQ(values.size(), columns.size()) << lines[body + v];
-    // Positions go through float32 in OpenMesh's writer; the attributes are doubles.
-    EXPECT_NEAR(values[column("x")], sphere.point(v).x(), 1e-7);
+    // Positions and attributes are written as shortest round-trip decimals (mesh_io.h).
+    EXPECT_EQ(values[column("x")], sphere.point(v).x());
     EXPECT_NEAR(values[column("kappa1")], field.kappa1[v], 1e-9 * std::abs(field.kappa1[v]));
     EXPECT_NEAR(values[column("kappa2")], field.kappa2[v], 1e-9 * std::abs(field.kappa2[v]));
     EXPECT_NEAR(values[column("mean")], field.mean[v], 1e-9 * std::abs(field.mean[v]));

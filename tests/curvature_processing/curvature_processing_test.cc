@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -266,6 +268,35 @@ TEST(CurvatureProcessing, ReinitializationRaisesSigma) {
   const double once = RunRow(model.mesh, model.fixed, row, 0).sigma;
   const double thrice = RunRow(model.mesh, model.fixed, row, 2).sigma;
   EXPECT_GT(thrice, once);
+}
+
+// A result written by `formwork curvature --out` and read back scores what the report says.
+// While the writers rounded to float32, one ring of this row's tube recomputed to kappa2 -0.67
+// +- 1.64 instead of 0.68 and sigma to 0.453 instead of 0.865 (barycentric curvatures are
+// second differences of the positions at the edge scale).
+TEST(CurvatureProcessing, WrittenResultRescoresToTheReportedSigma) {
+  const RevolutionModel model;
+  const Row row{"kappa1 -> 2, written and read back", 0.944, {Constant(2.0, std::nullopt)}};
+  const CurvatureProcessingResult result = RunRow(model.mesh, model.fixed, row, 0);
+  const CurvatureLayerOutcome& layer = result.layers[0];
+  const Eigen::VectorXd areas = BarycentricVertexAreas(model.mesh);
+  std::string folder = (std::filesystem::temp_directory_path() / "formwork-rescore-XXXXXX").string();
+  ASSERT_NE(mkdtemp(folder.data()), nullptr);
+  for (const auto& [extension, binary] : std::vector<std::pair<std::string, bool>>{
+           {".off", false}, {".obj", false}, {".ply", false}, {".ply", true}}) {
+    const std::string path = folder + "/result" + (binary ? "-binary" : "") + extension;
+    MeshWriteOptions options;
+    options.binary = binary;
+    WriteMesh(result.mesh, path, options);
+    const Mesh back = ReadMesh(path);
+    ASSERT_EQ(back.positions(), result.mesh.positions()) << path;
+    const CurvatureTargets achieved = MeshCurvatureTargets(back, 0);
+    const double sigma = CurvatureScore(areas, layer.targets, layer.original, achieved);
+    std::cout << "  " << path.substr(path.rfind('/') + 1) << ": sigma " << sigma << " (report " << result.sigma
+              << ")\n";
+    EXPECT_EQ(sigma, result.sigma) << path;
+  }
+  std::filesystem::remove_all(folder);
 }
 
 TEST(CurvatureProcessing, MultiScaleTargetsAreScoredPerLayer) {

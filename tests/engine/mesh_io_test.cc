@@ -30,14 +30,15 @@ TEST_P(MeshRoundTrip, KeepsConnectivityAndPositions) {
   const Mesh back = ReadMesh(path);
   ASSERT_EQ(back.num_vertices(), torus.num_vertices());
   ASSERT_EQ(back.num_faces(), torus.num_faces());
-  // OpenMesh's writers store single precision (STL does by specification): 1e-7 relative.
-  const double tolerance = 3e-7 * 2.7;
   EXPECT_NEAR(SurfaceArea(back), SurfaceArea(torus), 1e-5);
   if (extension != ".stl") {
-    EXPECT_LT((back.positions() - torus.positions()).cwiseAbs().maxCoeff(), tolerance);
+    // OFF, OBJ and PLY keep double precision: the positions come back bit for bit.
+    EXPECT_EQ(back.positions(), torus.positions());
     EXPECT_EQ(back.faces(), torus.faces());
   } else {
-    // STL re-numbers vertices by first appearance: compare each vertex with its original.
+    // STL holds float32 (by specification) and re-numbers vertices by first appearance:
+    // compare each vertex with its original, to float32's 6e-8 relative at radius 2.7.
+    const double tolerance = 3e-7 * 2.7;
     const Positions original = torus.positions(), read = back.positions();
     for (int v = 0; v < read.rows(); ++v) {
       const double nearest = (original.rowwise() - read.row(v)).rowwise().norm().minCoeff();
@@ -92,6 +93,79 @@ TEST(MeshIo, KeepsFullDoublePrecisionInText) {
   const Mesh mesh = ReadMesh(path);
   EXPECT_EQ(mesh.point(0).x(), 0.12345678901234567);
   EXPECT_EQ(mesh.point(2).z(), 1e-9);
+}
+
+// Coordinates no float32 holds: thirds, values that differ in the 16th digit, a large offset
+// with a small detail, and magnitudes from 1e-20 to 3e20 (within float32's range, where
+// OpenMesh's own parse of the same file does not fail).
+Mesh MeshNeedingDoubles() {
+  Positions x(5, 3);
+  x << 1.0 / 3.0, 2.0 / 3.0, -1.0 / 7.0,
+       0.1 + 1e-15, 0.1, 0.1 - 2e-16,
+       12345.678901234567, -9876.5432109876543, 1.0000000000000002e-20,
+       3.0000000000000004e20, -1e-16, 0.7071067811865476,
+       M_PI, -M_E, 1.0 + 2.220446049250313e-16;
+  FaceIndices f(3, 3);
+  f << 0, 1, 2, 0, 2, 3, 0, 3, 4;
+  return Mesh::FromArrays(x, f, "doubles");
+}
+
+class MeshDoublePrecision : public ::testing::TestWithParam<std::pair<std::string, bool>> {};
+
+TEST_P(MeshDoublePrecision, WritesAndReadsCoordinatesBitForBit) {
+  const auto [extension, binary] = GetParam();
+  TemporaryFolder folder;
+  Mesh mesh = MeshNeedingDoubles();
+  mesh.SetVertexAttribute("kappa1", (Eigen::VectorXd(5) << 1.0 / 3.0, -1e-17, 2.5, 1e20, -0.1).finished());
+  const std::string path = folder.File("doubles" + extension);
+  MeshWriteOptions options;
+  options.binary = binary;
+  WriteMesh(mesh, path, options);
+  const RawMesh back = ReadRawMesh(path);
+  const Positions expected = mesh.positions();
+  ASSERT_EQ(back.positions.rows(), expected.rows());
+  for (Eigen::Index v = 0; v < expected.rows(); ++v) {
+    for (int c = 0; c < 3; ++c) {
+      // Bit for bit, including the subnormals; EXPECT_EQ on doubles is exact.
+      EXPECT_EQ(back.positions(v, c), expected(v, c)) << extension << " vertex " << v << " coordinate " << c;
+    }
+  }
+  EXPECT_EQ(back.faces, mesh.faces());
+}
+
+INSTANTIATE_TEST_SUITE_P(ExactFormats, MeshDoublePrecision,
+                         ::testing::Values(std::make_pair(".off", false), std::make_pair(".obj", false),
+                                           std::make_pair(".ply", false), std::make_pair(".ply", true)));
+
+TEST(MeshIo, BinaryPlyDeclaresDoubleCoordinates) {
+  TemporaryFolder folder;
+  const std::string path = folder.File("sphere.ply");
+  MeshWriteOptions options;
+  options.binary = true;
+  WriteMesh(MakeIcosphere(1.0, 1), path, options);
+  std::ifstream stream(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  const std::string header = text.substr(0, text.find("end_header"));
+  EXPECT_NE(header.find("format binary_little_endian 1.0"), std::string::npos) << header;
+  EXPECT_NE(header.find("property double x"), std::string::npos) << header;
+  // 42 vertices of three doubles, 80 faces of one count byte and three int32.
+  EXPECT_EQ(text.size() - (text.find("end_header") + 11), 42u * 24 + 80u * 13);
+  const Mesh back = ReadMesh(path);
+  EXPECT_EQ(back.positions(), MakeIcosphere(1.0, 1).positions());
+}
+
+TEST(MeshIo, StlStaysSinglePrecision) {
+  // Documented in mesh_io.h: STL is float32, so a coordinate that needs a double is rounded to
+  // the nearest float32.
+  TemporaryFolder folder;
+  Positions x(3, 3);
+  x << 0.1, 0.1, 0.1, 1.1, 0.1, 0.1, 0.1, 1.1, 0.1;
+  const std::string path = folder.File("triangle.stl");
+  WriteMesh(Mesh::FromArrays(x, (FaceIndices(1, 3) << 0, 1, 2).finished()), path);
+  const Mesh back = ReadMesh(path);
+  ASSERT_EQ(back.num_vertices(), 3);
+  EXPECT_NE(back.point(0).x(), 0.1);
+  EXPECT_EQ(back.point(0).x(), static_cast<double>(0.1f));
 }
 
 TEST(MeshIo, WritesPlyAttributes) {

@@ -86,16 +86,15 @@ def test_write_read_round_trip(tmp_path, extension, binary):
         np.testing.assert_array_equal(back.faces, torus.faces)
 
 
-def test_round_trip_keeps_single_precision(tmp_path):
+@pytest.mark.parametrize("name,binary", [
+    ("sphere.off", False), ("sphere.obj", False), ("sphere.ply", False), ("sphere.ply", True),
+])
+def test_round_trip_keeps_double_precision(tmp_path, name, binary):
     sphere = formwork.icosphere(1.0, 2)
-    for name in ("sphere.off", "sphere.obj", "sphere.ply"):
-        formwork.write_mesh(sphere, tmp_path / name)
-        back = formwork.read_mesh(tmp_path / name)
-        # OpenMesh's writers round points to float32 (documented in mesh_io.h): half an ulp of
-        # float32 at magnitude 1 is 6e-8.
-        np.testing.assert_allclose(back.vertices, sphere.vertices, rtol=0, atol=1.2e-7,
-                                   err_msg=name)
-        assert np.abs(back.vertices - sphere.vertices).max() > 0  # the rounding is real
+    formwork.write_mesh(sphere, tmp_path / name, binary=binary)
+    back = formwork.read_mesh(tmp_path / name)
+    # OFF, OBJ and PLY store every coordinate exactly (mesh_io.h); STL alone is float32.
+    np.testing.assert_array_equal(back.vertices, sphere.vertices, err_msg=name)
 
 
 def test_write_refuses_to_overwrite(tmp_path):

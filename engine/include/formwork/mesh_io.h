@@ -50,13 +50,16 @@ Mesh ReadMesh(const std::string& path, const MeshReadOptions& options = {});
 struct MeshWriteOptions {
   bool binary = false;           ///< binary PLY/STL; ignored for OFF/OBJ
   bool allow_overwrite = false;  ///< replace an existing file
-  bool write_attributes = true;  ///< PLY: per-vertex and per-face scalar attributes
+  bool write_attributes = true;  ///< PLY: per-vertex and per-face scalar attributes (double)
 };
 
 /// Writes a mesh (format by extension) to a temporary file next to `path` and renames it, so a
-/// failed write never leaves a partial file. Points are stored in single precision (OpenMesh's
-/// writers round to float32: relative error below 6e-8); reading is in double precision. Throws formwork::Error if `path` exists and
-/// `allow_overwrite` is false, or if the write fails.
+/// failed write never leaves a partial file. OFF, OBJ and PLY (ASCII and binary) keep every
+/// coordinate and attribute exactly: text holds the shortest decimal that reads back to the same
+/// double, binary PLY the doubles themselves ("property double x"), and ReadMesh reads them back
+/// bit for bit. STL stores single precision (its binary form is float32 by specification):
+/// relative error below 6e-8. Throws formwork::Error if `path` exists and `allow_overwrite` is
+/// false, or if the write fails.
 void WriteMesh(const Mesh& mesh, const std::string& path, const MeshWriteOptions& options = {});
 
 }  // namespace formwork
