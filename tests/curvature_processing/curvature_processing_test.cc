@@ -387,7 +387,12 @@ TEST(CurvatureProcessing, OneSidedClampOnTheFullFandiskMakesNoNewDents) {
   // the clamp before (vertex 114: barycentric area a fifth of the median, kappa2 -2.8 before,
   // -49.9 after, moved by six mean edge lengths). What is asserted: no vertex that met the
   // clamp before ends below it by more than 10 % of the bound, and the worst concave
-  // curvature is within 2x the bound (measured -9.2 from -172.5 with k_conf = 10).
+  // curvature is within 2x the bound (measured -9.2 from -172.5 with k_conf = 10). The issue's
+  // bound for the concave vertices themselves is not reached (112 of 601 stay below -5.5):
+  // the solve has converged (eps_F 1e-10 or six re-initialization rounds give the same
+  // numbers), and the targets conflict, since the creases' integrated kappa2 (-4.27) would
+  // need fillets over 39 % of the surface at kappa2 = -5, where the clamp keeps the original
+  // flat curvatures as targets (scripts/curvature_fandisk_clamp.py, BENCHMARKS.md).
   const Mesh fandisk = ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/fandisk.off");
   CurvatureFilter clamp = Make("clamp");
   clamp.min = -5.0;
@@ -451,7 +456,11 @@ TEST(CurvatureProcessing, BunnyClampCrossScaleEnhance) {
       {{"bunny cross-scale", 0.963, {cross}}, 0.9 * 0.963},
       // Below 0.9 of the thesis on the decimated bunny (measured 0.468; 0.420 with the base
       // scored, 0.267 with k_conf = 1; the full bunny's numbers are in
-      // bench/curvature_bench.sh); the cause is not found yet.
+      // bench/curvature_bench.sh). The cause is a stall of the Gauss-Newton solve, not the
+      // base or the resolution: the line search halves the step to 1e-8 within a dozen
+      // iterations while max |J^T f| stays near 5,000, and sigma jumps with the mesh (10,000
+      // vertices: 0.087) and with k_conf (1, 3, 30: 0.297, 0.378, 0.002); see
+      // scripts/curvature_bunny_zones.py and BENCHMARKS.md.
       {{"bunny enhance", 0.721, {enhance}}, 0.42},
   };
   for (const Expectation& e : rows) {
