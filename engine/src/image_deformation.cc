@@ -14,6 +14,7 @@
 #include "formwork/error.h"
 #include "formwork/geometry.h"
 #include "formwork/surface_path.h"
+#include "formwork/image_straight_start.h"
 
 namespace formwork {
 namespace {
@@ -25,9 +26,10 @@ double SecondsSince(Clock::time_point start) {
 
 // Straightness must dominate the preservation energies (Fig. 3.14) so that lines come out
 // straight to a fraction of a pixel; the deviation falls about as 1 / weight (fisheye case of
-// tests/python/test_image.py: 0.10 px RMS at weight 1, 0.034 at 3, 0.01 at 10), while higher
-// weights cost Gauss-Newton iterations (the line search shortens the first steps: 9 iterations
-// at weight 1 or 3, 15 at 10, 28 at 1000).
+// tests/python/test_image.py: 0.10 px RMS at weight 1, 0.034 at 3, 0.01 at 10). From the
+// photo's mesh higher weights cost Gauss-Newton iterations (the line search shortens the first
+// steps: 7 on the 1000-pixel fisheye case at weight 1, 9 at 5, 10 at 10, 28 at 300, 37 at
+// 1000); from the straight-line start it takes 2 or 3 at any of these weights.
 constexpr double kStraightDefaultWeight = 5.0;
 // Pins are hard unless `soft`; a soft pin's default weight.
 constexpr double kSoftPinDefaultWeight = 1.0;
@@ -329,8 +331,21 @@ ImageDeformationResult DeformImage(const Image& photo, const ImageDeformationSet
     }
   }
 
-  // 3. Solve.
+  // 3. Solve, from the quadratic model's straightened lines when there are lines to straighten
+  // (image_straight_start.h) and the caller gave no start of its own.
   phase = Clock::now();
+  if (setup.straight_line_start && !deformation.initial_positions) {
+    std::vector<StraightChain> chains;
+    for (size_t k = 0; k < setup.constraints.size(); ++k) {
+      if (setup.constraints[k].type != "straight" || geometry[k].curve < 0) continue;
+      const std::vector<int>& chain = result.mesh.curve_vertices[geometry[k].curve];
+      if (chain.size() < 3) continue;
+      chains.push_back({chain, setup.constraints[k].weight.value_or(kStraightDefaultWeight)});
+    }
+    deformation.initial_positions = StraightLineStart(mesh, deformation, chains);
+    result.used_straight_line_start = deformation.initial_positions.has_value();
+  }
+  result.start_seconds = SecondsSince(phase);
   result.deformation = Deform(mesh, deformation, registry);
   result.solve_seconds = SecondsSince(phase);
   result.deformed = result.deformation.positions;
@@ -406,8 +421,10 @@ nlohmann::json ImageDeformationResult::ToJson() const {
   }
   json["constraints"] = list;
   json["mesh"] = {{"vertices", mesh.mesh.num_vertices()}, {"faces", mesh.mesh.num_faces()}};
+  json["straight_line_start"] = used_straight_line_start;
   json["timings"] = {{"triangulate_seconds", triangulate_seconds},
                      {"solve_seconds", solve_seconds},
+                     {"start_seconds", start_seconds},
                      {"render_seconds", render_seconds},
                      {"total_seconds", total_seconds}};
   json["output"] = {{"width", warp.image.width},

@@ -84,6 +84,12 @@ struct ImageDeformationSetup {
   std::optional<ImageSalience> salience;
   std::vector<ImageConstraint> constraints;
   ImageWarpOptions output;
+  /// With `straight` constraints and no deformation.initial_positions: start the solve from the
+  /// minimizer of a quadratic model of the problem that puts the lines on straight lines (one
+  /// sparse solve), instead of from the photo's mesh. The same energies are minimized either
+  /// way; the start lets Gauss-Newton take full steps from the first. Off (`"solver":
+  /// {"straight_line_start": false}` in the file): the rest shape, as for every other setup.
+  bool straight_line_start = true;
 };
 
 /// Parses an image constraints file's document. `source` names it in messages and its folder
@@ -115,8 +121,13 @@ struct ImageDeformationResult {
   std::vector<ImageConstraintOutcome> constraints;  ///< in the order of the file
   ImageWarp warp;
   double triangulate_seconds = 0, solve_seconds = 0, render_seconds = 0, total_seconds = 0;
+  /// The part of solve_seconds spent on the straight-line start (ImageDeformationSetup).
+  double start_seconds = 0;
+  /// Whether the solve started from the straight-line start.
+  bool used_straight_line_start = false;
 
-  /// The report of `formwork image --report`: mesh {vertices, faces}, timings, solver summary
+  /// The report of `formwork image --report`: mesh {vertices, faces}, timings (triangulate,
+  /// solve, of it start, render, total), straight_line_start, solver summary
   /// (as formwork deform's report), constraints [{type, label, target, initial, achieved,
   /// relative_error, and for straight/path_curvature rms_deviation_px, max_deviation_px,
   /// initial_rms_deviation_px, initial_max_deviation_px}], output {width, height, coverage,
