@@ -309,6 +309,8 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
     step.iteration = iteration;
     step.cost = state.TotalCost();
     step.molds = state.UsedMolds();
+    step.custom_molds = state.UsedCustomMolds();
+    step.within_thresholds_pct = WithinTargetsPct(state);
     steps.push_back(step);
     if (options.progress) {
       PanelingProgress progress;
@@ -380,10 +382,18 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
       report_step(DiscreteStep(state, target), 1);
       selected = "single_discrete";
     } else {
+      // The offsets shrink by equal steps to zero at the final discrete step: with the thesis's
+      // 10 iterations and offsets (10 mm, 5 deg) that is its 1 mm and 0.5 deg per iteration. With
+      // fewer iterations, fixed 1 mm steps would leave the last iteration at loose thresholds
+      // and the final step would jump from there to the targets (3 iterations: from 14 mm and
+      // 7 deg to 6 mm and 3 deg), on a network the continuous steps shaped for panels far
+      // outside the targets.
       const auto thresholds_at = [&](int iteration) {
+        const double remaining =
+            design.iterations > 0 ? static_cast<double>(design.iterations - iteration) / design.iterations : 0.0;
         PanelingThresholds t;
-        t.divergence = target.divergence + std::max(0.0, design.divergence_start_offset - 0.001 * iteration);
-        t.kink = target.kink + std::max(0.0, design.kink_start_offset - 0.5 * M_PI / 180.0 * iteration);
+        t.divergence = target.divergence + design.divergence_start_offset * remaining;
+        t.kink = target.kink + design.kink_start_offset * remaining;
         return t;
       };
       {
@@ -413,6 +423,12 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
         Reinitialize(state, target, current);
         reinit.seconds = Elapsed(step_start);
         report_step(reinit, iteration + 1);
+        // The initialization of 4.3.3 ends with a continuous step and "is applied before every
+        // discrete optimization": the refitted panels and the network are registered together
+        // before the next discrete step sees them.
+        PanelingStepReport registered = ContinuousStep(state, design.continuous_iterations);
+        registered.thresholds = current;
+        report_step(registered, iteration + 1);
       }
       UpdateSampleNormals(state);
       PanelingStepReport final_step = DiscreteStep(state, target);

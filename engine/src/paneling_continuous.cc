@@ -156,6 +156,29 @@ struct CenteringResidual {
   }
 };
 
+// sqrt(w) (omega, t): a proximal term on one panel's motion during the step, which is zero at
+// the step's start. The rigid motions have directions the energy does not see (a plane slid or
+// spun in its own plane, a cylinder slid along its axis, a torus spun about its axis), so J has
+// exactly zero singular values; the normal equations then factorize only thanks to the
+// rounding of the numeric derivatives and give steps of arbitrary length along those
+// directions, which the line search shortens together with the useful part of the step
+// (alpha ~ 1e-5 and no progress, measured on the hypar of tests/paneling). A weight far below
+// the energy's curvature in every direction it sees restores full rank, as the thesis adds
+// "a very small contribution ... for regularization" to the deformation energies (Fig. 3.3).
+// (Automatic derivatives: the residual is linear, but no hand-written Jacobian to check.)
+struct MotionRegularization {
+  double scale;
+  template <typename T>
+  bool operator()(const T* pose, T* residuals) const {
+    for (int k = 0; k < 6; ++k) residuals[k] = scale * pose[k];
+    return true;
+  }
+};
+
+// The proximal weight relative to alpha_div: a 1 cm motion adds 1e-6 alpha_div 1e-4 to E,
+// against alpha_div times squared divergences of millimetres per sample.
+constexpr double kMotionRegularization = 1e-6;
+
 // sqrt(a) d_l and sqrt(a) (d_a - d_b): exact linear residuals.
 class FitResidual final : public ceres::SizedCostFunction<1, 1> {
  public:
@@ -282,6 +305,13 @@ PanelingStepReport ContinuousStep(State& state, int max_iterations) {
   for (const auto& edge : network.edges) {
     groups[3].residual_blocks.push_back(problem.AddResidualBlock(new FairResidual(s_fair), nullptr, &d[edge[0]], &d[edge[1]]));
   }
+  std::vector<ceres::ResidualBlockId> regularization;
+  const double s_motion = std::sqrt(kMotionRegularization * w.div);
+  for (int i = 0; i < num_panels; ++i) {
+    auto* cost = new ceres::AutoDiffCostFunction<MotionRegularization, 6, 6>(new MotionRegularization{s_motion});
+    regularization.push_back(problem.AddResidualBlock(cost, nullptr, panels[i].pose));
+  }
+  groups.push_back({"motion regularization", regularization});
   if (w.cen > 0) {
     for (int i = 0; i < num_panels; ++i) {
       if (!panels[i].type->uses_centering()) continue;

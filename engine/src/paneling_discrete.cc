@@ -86,6 +86,7 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
     bool meets;  // within the thresholds on the segment it was fitted to
   };
   std::vector<std::vector<NewFit>> new_fits(num_segments);
+  std::vector<Fit> current_fits(num_segments);
   ParallelFor(state.num_threads, num_segments, [&](int i) {
     for (size_t t = 0; t < state.types.size(); ++t) {
       if (!TypeAllowed(state, i, static_cast<int>(t))) continue;
@@ -108,6 +109,29 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
       }
       if (meets) fits[i].push_back(fit);
     }
+  }
+  // The current solution's own panels: a segment whose panel (as the continuous step left its
+  // mold shape and placement) meets the thresholds is in its mold's set S_k with that placement.
+  // Found through the 6D index instead, the pair would be placed from the representative's
+  // principal frame and registered locally for a few iterations only, which can miss the
+  // globally registered placement; the set cover could then lose a mold the current solution
+  // reuses and cost more than the solution it started from.
+  ParallelFor(state.num_threads, num_segments, [&](int i) {
+    const Panel& panel = state.panels[i];
+    if (panel.mold < 0 || panel.mold >= static_cast<int>(state.molds.size())) return;
+    const Mold& mold = state.molds[panel.mold];
+    if (!TypeAllowed(state, i, mold.type)) return;
+    const PlacementMeasure measure =
+        MeasurePlacement(*state.types[mold.type].type, panel.placement, state.Geometry(i), state.weights);
+    if (!MeetsThresholds(state, i, measure, thresholds)) return;
+    Fit fit;
+    fit.mold = panel.mold;  // the depot comes first among the candidates, in its own order
+    fit.placement = panel.placement;
+    fit.max_divergence = measure.max_divergence;
+    current_fits[i] = std::move(fit);
+  });
+  for (int i = 0; i < num_segments; ++i) {
+    if (current_fits[i].mold >= 0) fits[i].push_back(std::move(current_fits[i]));
   }
   report.candidates = static_cast<long long>(candidates.size());
   report.pairs = report.candidates * num_segments;
@@ -236,7 +260,10 @@ PanelingStepReport DiscreteStep(State& state, const PanelingThresholds& threshol
   }
   std::vector<std::vector<int>> candidate_segments(candidates.size());
   for (int i = 0; i < num_segments; ++i) {
-    std::sort(fits[i].begin(), fits[i].end(), [](const Fit& a, const Fit& b) { return a.mold < b.mold; });
+    // Of two placements of one mold (e.g. the current panel and a registered pair), the closer.
+    std::sort(fits[i].begin(), fits[i].end(), [](const Fit& a, const Fit& b) {
+      return a.mold != b.mold ? a.mold < b.mold : a.max_divergence < b.max_divergence;
+    });
     fits[i].erase(std::unique(fits[i].begin(), fits[i].end(), [](const Fit& a, const Fit& b) { return a.mold == b.mold; }),
                   fits[i].end());
     for (const Fit& fit : fits[i]) candidate_segments[fit.mold].push_back(i);

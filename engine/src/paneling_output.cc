@@ -303,6 +303,8 @@ nlohmann::json PanelingReportJson(const PanelingResult& result, const PanelingDe
                      {"thresholds", ThresholdsJson(s.thresholds)},
                      {"cost", Number(s.cost)},
                      {"molds", s.molds},
+                     {"custom_molds", s.custom_molds},
+                     {"within_thresholds_pct", Number(s.within_thresholds_pct)},
                      {"candidates", s.candidates},
                      {"pairs", s.pairs},
                      {"pairs_after_pruning", s.pairs_after_pruning},

@@ -74,6 +74,12 @@ int State::UsedMolds() const {
   return static_cast<int>(std::count(used.begin(), used.end(), 1));
 }
 
+int State::UsedCustomMolds() const {
+  std::vector<char> used(molds.size(), 0);
+  for (const Panel& panel : panels) used[panel.mold] = molds[panel.mold].custom ? 1 : 0;
+  return static_cast<int>(std::count(used.begin(), used.end(), 1));
+}
+
 void State::CompactMolds() {
   std::vector<int> remap(molds.size(), -1);
   std::vector<Mold> kept;

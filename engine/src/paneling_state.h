@@ -73,6 +73,8 @@ struct State {
   /// Total cost (4.1): every used mold once plus every panel.
   double TotalCost() const;
   int UsedMolds() const;
+  /// Of those, the custom molds (best-fit cubics of segments no set covered).
+  int UsedCustomMolds() const;
   /// Drops molds no panel uses and renumbers.
   void CompactMolds();
 };

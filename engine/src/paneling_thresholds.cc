@@ -88,6 +88,15 @@ bool PanelWithinTargets(const State& state, const SolutionMeasure& measure, int 
   return true;
 }
 
+double WithinTargetsPct(const State& state) {
+  const int n = state.num_segments();
+  if (n == 0) return 100.0;
+  const SolutionMeasure measure = MeasureSolution(state);
+  int within = 0;
+  for (int i = 0; i < n; ++i) within += PanelWithinTargets(state, measure, i) ? 1 : 0;
+  return 100.0 * within / n;
+}
+
 SampleThresholdReport MakeSampleThresholdReport(const State& state, const SolutionMeasure& measure) {
   const CurveNetwork& network = state.network;
   const SampleThresholds& targets = state.targets;

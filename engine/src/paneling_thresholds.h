@@ -26,6 +26,9 @@ double LoosestDivergence(const State& state, const PanelingThresholds& current);
 /// its divergence and its kinks at sample l within sample l's target thresholds.
 bool PanelWithinTargets(const State& state, const SolutionMeasure& measure, int panel);
 
+/// Share of the current solution's panels within their targets (PanelWithinTargets), percent.
+double WithinTargetsPct(const State& state);
+
 /// The per-sample outcome of the current solution against the targets.
 SampleThresholdReport MakeSampleThresholdReport(const State& state, const SolutionMeasure& measure);
 

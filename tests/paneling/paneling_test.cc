@@ -29,9 +29,10 @@ void Print(const std::string& name, const PanelingResult& r) {
               r.within_thresholds_pct, r.custom_molds, r.seconds);
   for (const auto& [type, count] : r.by_type) std::printf("   %s: %d molds, %d panels\n", type.c_str(), count.molds, count.panels);
   for (const auto& s : r.steps) {
-    std::printf("   it %d %-12s eps %.1f mm delta %.2f deg: cost %.2f molds %d cand %lld pruned %lld reg %lld E %.3g->%.3g (%d it) %.2f s\n",
+    std::printf("   it %d %-12s eps %.1f mm delta %.2f deg: cost %.2f molds %d (custom %d) within %.1f%% cand %lld pruned %lld reg %lld E %.3g->%.3g (%d it) %.2f s\n",
                 s.iteration, s.stage.c_str(), 1000 * s.thresholds.divergence, s.thresholds.kink * 180 / M_PI, s.cost, s.molds,
-                s.candidates, s.pairs_after_pruning, s.registrations, s.energy_before, s.energy_after, s.solver_iterations, s.seconds);
+                s.custom_molds, s.within_thresholds_pct, s.candidates, s.pairs_after_pruning, s.registrations, s.energy_before,
+                s.energy_after, s.solver_iterations, s.seconds);
   }
 }
 
@@ -48,6 +49,9 @@ TEST(Paneling, PlaneGetsOnePlanarMold) {
   EXPECT_DOUBLE_EQ(result.within_thresholds_pct, 100.0);
 }
 
+// With planes and paraboloids only, the interleaved iteration also beats both baselines of
+// Fig. 4.11 on the hypar: measured 232.0 (2 paraboloid molds, 100% within) against 252.0 for a
+// single discrete step (3 molds) and 2236.0 for greedy fitting (no reuse).
 TEST(Paneling, HyparParaboloidsReachNearZeroDivergence) {
   PanelingDesign design = HyparDesign(24, 16, 2.4, 2);
   design.panel_types = {"panel.plane", "panel.paraboloid"};
@@ -55,6 +59,19 @@ TEST(Paneling, HyparParaboloidsReachNearZeroDivergence) {
   const PanelingResult result = RunPaneling(design, Registry());
   Print("hypar", result);
   EXPECT_GT(result.within_thresholds_pct, 95.0);
+  PanelingOptions options;
+  options.mode = PanelingMode::kSingleDiscrete;
+  const PanelingResult single = RunPaneling(design, Registry(), options);
+  options.mode = PanelingMode::kGreedyLocal;
+  const PanelingResult greedy = RunPaneling(design, Registry(), options);
+  std::printf("hypar, planes and paraboloids: full (%s) cost %.2f, %.1f%% within; single discrete %.2f, %.1f%% within; "
+              "greedy %.2f, %.1f%% within\n",
+              result.selected.c_str(), result.cost, result.within_thresholds_pct, single.cost,
+              single.within_thresholds_pct, greedy.cost, greedy.within_thresholds_pct);
+  EXPECT_EQ(result.selected, "interleaved");
+  EXPECT_LT(result.cost, single.cost);
+  EXPECT_LT(result.cost, greedy.cost);
+  EXPECT_GE(result.within_thresholds_pct, single.within_thresholds_pct);
 }
 
 }  // namespace
@@ -111,7 +128,45 @@ TEST(Paneling, CylinderFacadeNeedsOneCylinderMoldPerBand) {
   EXPECT_TRUE(AllFinite(result));
 }
 
+// Fig. 4.11: on a freeform design, against the two baselines at the same thresholds. The bump's
+// 2 m panels are too curved for some local fits at the targets (the single discrete step on F
+// leaves custom molds), while the interleaved iteration lets the network leave F and registers
+// neighbours together. Measured (3 iterations, test costs): full 494.0 with 20 molds, 100% within,
+// no custom mold, network up to 157 mm off F; single discrete 600.0 (11 molds, 4 custom, 91.7%
+// within); greedy 1893.0 (48 molds, 91.7% within).
 TEST(Paneling, FullAlgorithmCostsLessThanBothBaselines) {
+  PanelingDesign design = paneling_test::BumpDesign(16, 12, 3, 3, 2);
+  design.iterations = 3;
+  PanelingOptions options;
+  const PanelingResult full = RunPaneling(design, Registry(), options);
+  options.mode = PanelingMode::kSingleDiscrete;
+  const PanelingResult single = RunPaneling(design, Registry(), options);
+  options.mode = PanelingMode::kGreedyLocal;
+  const PanelingResult greedy = RunPaneling(design, Registry(), options);
+  Print("full", full);
+  Print("single discrete", single);
+  Print("greedy local", greedy);
+  std::printf("bump: full (%s) cost %.2f, %.1f%% within; single discrete %.2f, %.1f%% within; greedy %.2f, %.1f%% within\n",
+              full.selected.c_str(), full.cost, full.within_thresholds_pct, single.cost, single.within_thresholds_pct,
+              greedy.cost, greedy.within_thresholds_pct);
+  // The interleaved iteration's own solution, not the single discrete safeguard.
+  EXPECT_EQ(full.selected, "interleaved");
+  EXPECT_LT(full.cost, single.cost);
+  EXPECT_LT(full.cost, greedy.cost);
+  EXPECT_GE(full.within_thresholds_pct, single.within_thresholds_pct);
+  EXPECT_GE(full.within_thresholds_pct, greedy.within_thresholds_pct);
+  EXPECT_TRUE(AllFinite(full) && AllFinite(single) && AllFinite(greedy));
+}
+
+// With all five types the hypar is the opposite case: every panel is a patch of one paraboloid,
+// so the single discrete step on F is already exact (3 paraboloid molds, cost 252.0), while the
+// loose thresholds of the first iterations let cylinders in and the continuous steps shape the
+// network for them. Measured: the
+// interleaved solution costs 1067.0 after 3 iterations (the final discrete step at the targets
+// on a network shaped for the cylinders the loose thresholds allowed: 12 custom molds, 87.5%
+// within) and 357.5 after the thesis's 10 (20 molds, 100% within); `full` then returns the single
+// discrete solution, and mold reuse still makes it far cheaper than greedy local fitting.
+TEST(Paneling, FullAlgorithmOnTheHyparKeepsTheExactSingleDiscreteSolution) {
   PanelingDesign design = HyparDesign(24, 16, 2.4, 2);
   design.iterations = 3;
   PanelingOptions options;
@@ -123,10 +178,9 @@ TEST(Paneling, FullAlgorithmCostsLessThanBothBaselines) {
   Print("full", full);
   Print("single discrete", single);
   Print("greedy local", greedy);
-  std::printf("full returned the %s solution (interleaved cost %.2f)\n", full.selected.c_str(),
-              full.selected == "interleaved" ? full.cost : full.interleaved_cost);
-  // The full algorithm never returns less than the single discrete step (its safeguard), and
-  // mold reuse makes it far cheaper than fitting every segment on its own.
+  std::printf("hypar: full returned the %s solution, cost %.2f (interleaved %.2f); single discrete %.2f; greedy %.2f\n",
+              full.selected.c_str(), full.cost, full.selected == "interleaved" ? full.cost : full.interleaved_cost,
+              single.cost, greedy.cost);
   EXPECT_LE(full.cost, single.cost + 1e-9);
   EXPECT_GE(full.within_thresholds_pct, single.within_thresholds_pct - 1e-9);
   EXPECT_LT(full.cost, 0.5 * greedy.cost);

@@ -87,6 +87,19 @@ inline PanelingDesign CylinderDesign(double radius, double angle, double height,
       nu, nv);
 }
 
+/// A freeform roof: one Gaussian bump z = rise exp(-(x^2 + y^2) / (2 sigma^2)) over W x H
+/// metres centred at the origin, the kind of design of Fig. 4.11 (no panel type fits every
+/// segment, curvature of both signs).
+inline PanelingDesign BumpDesign(double width, double height, double rise, double sigma, double panel) {
+  const int nu = static_cast<int>(std::lround(width / panel)), nv = static_cast<int>(std::lround(height / panel));
+  return GridDesign(
+      [=](double u, double v) {
+        const double x = (u - 0.5) * width, y = (v - 0.5) * height;
+        return Eigen::Vector3d(x, y, rise * std::exp(-(x * x + y * y) / (2 * sigma * sigma)));
+      },
+      nu, nv);
+}
+
 /// A flat plane W x H.
 inline PanelingDesign PlaneDesign(double width, double height, double panel) {
   const int nu = static_cast<int>(std::lround(width / panel)), nv = static_cast<int>(std::lround(height / panel));

@@ -90,6 +90,10 @@ struct PanelingStepReport {
   double seconds = 0.0;
   double cost = 0.0;
   int molds = 0;
+  int custom_molds = 0;             ///< molds of the solution after the step that are custom
+  /// Share of panels within the target thresholds after the step (percent): where the
+  /// interleaved iteration gains or loses quality, beside `cost`.
+  double within_thresholds_pct = 0.0;
   /// Discrete steps: candidate molds, mold-segment pairs considered (|M'| |S|), pairs left by
   /// the 6D pruning, pairs registered with the nonlinear local registration.
   long long candidates = 0, pairs = 0, pairs_after_pruning = 0, registrations = 0;
