@@ -4,9 +4,14 @@
 // three cylinder molds: (b) k-means on the radii, (c) k-means on the curvatures 1/R (the 6D
 // metric of Appendix B is linear in 1/R for cylinders), (d) the set cover of the discrete step
 // (4.3.2), with the kink threshold bisected until the depot has three molds. The thesis's order
-// of the maximal kink angles is (b) > (c) > (d); here (b) is clearly worst, and (c) and (d)
-// swap places in the kink while keeping the thesis's order in the per-panel angle that the
-// discrete step bounds (see the end of the test for why).
+// of the maximal kink angles is (b) > (c) > (d). A single discrete step keeps it for the angle
+// each panel makes with F's normals, which is what 4.3.2 bounds (delta / 2 per panel against
+// the samples' normals, by local registration independent of the neighbours), but not for the
+// kink: its candidates are the segments' own fitted cylinders, i.e. only the arcs' radii. The
+// thesis's algorithm as a whole reaches the figure's (d): in the interleaved iteration (4.3.3)
+// the continuous steps optimize every mold's radius over its panels and the next discrete step
+// takes the depot as candidates; its 3-mold depot kinks less than (c), placed on F as (c) is
+// and on its own network (second test).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -403,19 +408,82 @@ TEST(Fig4_5, KMeansOnRadiusKinksMost) {
   // every panel to F's normals (<= delta / 2) ...
   EXPECT_GT(radius.max_angle, curvature.max_angle);
   EXPECT_GT(curvature.max_angle, set_cover.max_angle);
-  // ... but for the kink between neighbours only (b) > (c) and (b) > (d) hold here: (c) comes
-  // out slightly below (d) (2.93 against 3.23 deg). Two reasons, both measured: (1) the
-  // candidate molds of a single discrete step are the segments' own fitted cylinders, so the
-  // set cover can only pick radii of the arcs; within that candidate set its 3-mold depot is
-  // the minimax optimum of the per-panel angle (1.84 deg in a first-order model of it), while
-  // free radii reach 1.39 deg (the yardstick above). (2) The kink is not twice the per-panel
-  // angle everywhere: (c)'s worst panel (R = 5 on the 6.36 mold) is the strip's last one, with a
-  // single neighbour that fits well, while in (d)'s large cluster (R 25 .. 10.3 on the 14.47
-  // mold) neighbours at the cluster's ends deviate in the same sense and their angles add up.
-  // Not the reason: the discrete step's placements; placed as (b) and (c) are, the set cover's
-  // depot kinks the same (3.24 deg; only its divergence drops, from 16 to 10 mm).
+  // ... but for the kink between neighbours only (b) > (c) and (b) > (d) hold for a single
+  // discrete step: (c) comes out below (d) (2.93 against 3.23 deg). Two reasons, both measured:
+  // (1) the candidate molds of a single discrete step are the segments' own fitted cylinders
+  // (4.3.2: the t |S| new molds plus the current depot, here the planar start), so the set cover
+  // can only pick radii of the arcs; within that candidate set its 3-mold depot is the minimax
+  // optimum of the per-panel angle (1.84 deg in a first-order model of it), while free radii
+  // reach 1.39 deg (the yardstick above). (2) The kink is not twice the per-panel angle
+  // everywhere: (c)'s worst panel (R = 5 on the 6.36 mold) is the strip's last one, with a single
+  // neighbour that fits well, while in (d)'s large cluster (R 25 .. 10.3 on the 14.47 mold)
+  // neighbours at the cluster's ends deviate in the same sense and their angles add up. Not the
+  // reason: the discrete step's placements; placed as (b) and (c) are, the set cover's depot
+  // kinks the same (3.24 deg; only its divergence drops, from 16 to 10 mm). The interleaved
+  // iteration, whose depot's radii are free, reaches (c) > (d): InterleavedDepotKinksLessThanKMeans.
   EXPECT_GT(radius.max_kink, curvature.max_kink);
   EXPECT_GT(radius.max_kink, set_cover.max_kink);
+}
+
+// (d) as the thesis's whole algorithm produces it: the interleaved iteration of 4.3.3 (3
+// iterations), whose continuous steps optimize each mold's radius over all its panels and whose
+// discrete steps take the molds of the previous depot as candidates (4.3.2), so the depot's
+// radii are no longer limited to the arcs' own. The kink threshold is bisected as for (d) until
+// the depot has at most three molds. The network may leave F in this algorithm (4.3.1), so the
+// depot is measured twice: on the run's own network, and placed on F exactly as (b) and (c)
+// are, which compares the molds alone. Measured: threshold 0.953 deg, molds R = 21.93, 10.34,
+// 5.94 m; max kink 2.166 deg placed on F and 0.703 deg on its own network (up to 35.5 mm off F),
+// against 6.906 deg for (b) and 2.934 deg for (c).
+TEST(Fig4_5, InterleavedDepotKinksLessThanKMeans) {
+  const ArcStrip strip;
+  const std::unique_ptr<PanelType> cylinder = Make("panel.cylinder");
+  const MethodResult radius = KMeansMethod(strip, *cylinder, false);
+  const MethodResult curvature = KMeansMethod(strip, *cylinder, true);
+  PrintMethod("(c) k-means on 1/R", strip, curvature);
+  PanelingDesign design = StripDesign(strip);
+  design.thresholds.divergence = 0.05;  // as for (d): only the kink threshold binds
+  design.iterations = 3;
+  const RegistrationWeights defaults;
+  design.weights.div = defaults.div;
+  design.weights.kink = defaults.kink;
+  auto run = [&](double delta, PanelingResult* out) {
+    design.thresholds.kink = delta;
+    PanelingResult r = RunPaneling(design, Registry());
+    const int molds = r.custom_molds > 0 ? 1000 : static_cast<int>(r.molds.size());
+    std::printf("   bisection: delta %.4f deg -> %d molds (%s)\n", delta / kDeg, molds, r.selected.c_str());
+    if (out) *out = std::move(r);
+    return molds;
+  };
+  double lo = 0.25 * kDeg, hi = 4 * kDeg;
+  ASSERT_LE(run(hi, nullptr), 3);
+  ASSERT_GT(run(lo, nullptr), 3);
+  for (int k = 0; k < 6; ++k) {  // 6 halvings: the bracket ends 0.06 deg wide
+    const double mid = 0.5 * (lo + hi);
+    (run(mid, nullptr) <= 3 ? hi : lo) = mid;
+  }
+  PanelingResult full;
+  const int molds = run(hi, &full);
+  ASSERT_LE(molds, 3);
+  MethodResult interleaved;
+  for (const MoldResult& mold : full.molds) interleaved.mold_radii.push_back(mold.shape[0]);
+  for (const PanelResult& panel : full.panels) interleaved.assignment.push_back(panel.mold);
+  std::printf("(d*) interleaved iteration: kink threshold %.4f deg, %d molds, %s solution; on its own network max kink "
+              "%.3f deg, max divergence %.2f mm, max deviation from F %.1f mm, %.1f%% within\n",
+              hi / kDeg, molds, full.selected.c_str(), full.max_kink / kDeg, 1000 * full.max_divergence,
+              1000 * full.max_deviation, full.within_thresholds_pct);
+  PlaceAndMeasure(strip, *cylinder, &interleaved);
+  PrintMethod("(d*) interleaved depot placed on F as (b), (c)", strip, interleaved);
+  std::printf("max kink: (b) k-means R %.3f deg, (c) k-means 1/R %.3f deg, (d*) interleaved depot on F %.3f deg, on its "
+              "own network %.3f deg\n",
+              radius.max_kink / kDeg, curvature.max_kink / kDeg, interleaved.max_kink / kDeg, full.max_kink / kDeg);
+  // The solution returned is the interleaved one, and it meets its thresholds.
+  EXPECT_EQ(full.selected, "interleaved");
+  EXPECT_DOUBLE_EQ(full.within_thresholds_pct, 100.0);
+  EXPECT_LE(full.max_kink, hi + 1e-9);
+  // The thesis's order (b) > (c) > (d), for the molds alone and for the paneling.
+  EXPECT_GT(radius.max_kink, curvature.max_kink);
+  EXPECT_GT(curvature.max_kink, interleaved.max_kink);
+  EXPECT_GT(curvature.max_kink, full.max_kink);
 }
 
 }  // namespace
