@@ -35,6 +35,7 @@ target_sources(formwork_gui_core PRIVATE
   paint_brush.cc
   paint_dock.cc
   paint_tool.cc
+  tools/constraint_document_link.cc
   tools/curve_tool.cc
   tools/handle_tool.cc
   tools/selection_tool.cc
@@ -44,6 +45,7 @@ target_sources(formwork_gui_core PRIVATE
 # The workbench backbone: document and undo, settings, maps and their docks (docs/gui.md).
 target_sources(formwork_gui_core PRIVATE
   color_map.cc
+  document_solve.cc
   histogram_widget.cc
   map_range_panel.cc
   workbench_document.cc

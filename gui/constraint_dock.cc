@@ -5,6 +5,7 @@
 // queue of stale solves.
 #include "constraint_dock.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <utility>
@@ -26,6 +27,7 @@
 
 #include "constraint_overlay.h"
 #include "constraint_solver.h"
+#include "document_solve.h"
 #include "formwork/deformation_setup.h"
 #include "formwork/error.h"
 #include "mesh_view.h"
@@ -228,6 +230,21 @@ void ConstraintDock::RebuildTable() {
   table_->setRowCount(set_->size());
   for (int row = 0; row < set_->size(); ++row) {
     const ToolConstraint& c = set_->at(row);
+    if (!c.raw.is_null()) {
+      // An entry the tools cannot edit: shown as it is in the setup, read-only.
+      table_->removeCellWidget(row, kType);
+      table_->removeCellWidget(row, kMode);
+      const QString cells[kColumns] = {QString::fromStdString(c.type), tr("(script)"),
+                                       QString::fromStdString(c.raw.dump()), QString(), QString(), QString()};
+      for (int column = 0; column < kColumns; ++column) {
+        const std::optional<double>& outcome = column == kTarget ? c.target_value : c.achieved;
+        const bool measured = (column == kTarget || column == kAchieved) && outcome;
+        auto* item = new QTableWidgetItem(measured ? Number(*outcome) : cells[column]);
+        item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+        table_->setItem(row, column, item);
+      }
+      continue;
+    }
     const bool scalar = c.type != "position";
     if (IsCurveType(c.type)) {
       auto* type = new QComboBox(table_);
@@ -243,6 +260,7 @@ void ConstraintDock::RebuildTable() {
           changed.value = 0.0;
         }
         set_->Replace(row, std::move(changed));
+        Q_EMIT SetupEdited(/*live=*/false);
       });
       table_->setCellWidget(row, kType, type);
     } else {
@@ -261,6 +279,7 @@ void ConstraintDock::RebuildTable() {
         // Keep the same target: a factor f of the initial value is the absolute f * initial.
         changed.use_factor = index == 0;
         set_->Replace(row, std::move(changed));
+        Q_EMIT SetupEdited(/*live=*/false);
       });
       table_->setCellWidget(row, kMode, mode);
     } else {
@@ -287,7 +306,7 @@ void ConstraintDock::RebuildTable() {
 }
 
 void ConstraintDock::OnCellChanged(int row, int column) {
-  if (rebuilding_ || row < 0 || row >= set_->size()) return;
+  if (rebuilding_ || row < 0 || row >= set_->size() || !set_->at(row).raw.is_null()) return;
   ToolConstraint changed = set_->at(row);
   const QString text = table_->item(row, column)->text().trimmed();
   bool ok = false;
@@ -317,41 +336,45 @@ void ConstraintDock::OnCellChanged(int row, int column) {
   }
   if (!ok) status_->setText(tr("Not a valid value: %1").arg(text));
   set_->Replace(row, std::move(changed));  // also puts a refused text back as it was
+  if (ok) Q_EMIT SetupEdited(/*live=*/false);
 }
 
 void ConstraintDock::OnSelectionChanged(int row) {
-  const bool factor = row >= 0 && set_->at(row).type != "position" && set_->at(row).use_factor;
+  const bool editable = row >= 0 && set_->at(row).raw.is_null();
+  const bool factor = editable && set_->at(row).type != "position" && set_->at(row).use_factor;
   factor_slider_->setEnabled(factor);
   if (factor) {
     const QSignalBlocker block(factor_slider_);
     factor_slider_->setValue(static_cast<int>(std::lround(set_->at(row).value * 100)));
     slider_label_->setText(QString::number(set_->at(row).value, 'f', 2));
   }
-  if (row >= 0 && set_->at(row).type == "position") {
+  if (editable && set_->at(row).type == "position") {
     handle_tool_->SetHandle(set_->at(row).vertices, ShownMesh().positions());
   }
-  if (row >= 0 && IsCurveType(set_->at(row).type) && curve_tool_->active() && curve_tool_->controls().empty()) {
+  if (editable && IsCurveType(set_->at(row).type) && curve_tool_->active() && curve_tool_->controls().empty()) {
     curve_tool_->Begin(set_->at(row).control_vertices, row, set_->at(row).closed);
   }
 }
 
 void ConstraintDock::OnSliderMoved(int value) {
   const int row = selected_row();
-  if (row < 0 || set_->at(row).type == "position") return;
+  if (row < 0 || set_->at(row).type == "position" || !set_->at(row).raw.is_null()) return;
   ToolConstraint changed = set_->at(row);
   changed.use_factor = true;
   changed.value = value / 100.0;
   slider_label_->setText(QString::number(changed.value, 'f', 2));
   set_->Replace(row, std::move(changed));
+  Q_EMIT SetupEdited(/*live=*/true);
   live_timer_->start();
 }
 
 void ConstraintDock::OnHandleDragged(const Eigen::Vector3d& translation, bool final) {
   const int row = selected_row();
-  if (row < 0 || set_->at(row).type != "position") return;
+  if (row < 0 || set_->at(row).type != "position" || !set_->at(row).raw.is_null()) return;
   ToolConstraint changed = set_->at(row);
   changed.translate = drag_start_translate_ + translation;
   set_->Replace(row, std::move(changed));
+  Q_EMIT SetupEdited(/*live=*/true);
   if (final) {
     live_timer_->stop();
     SolveFromLastResult();
@@ -366,6 +389,7 @@ void ConstraintDock::OnCurveFinished(const std::vector<int>& controls, bool clos
     changed.control_vertices = controls;
     changed.closed = closed;
     set_->Replace(edited_index, std::move(changed));
+    Q_EMIT SetupEdited(/*live=*/false);
     return;
   }
   ToolConstraint curve;
@@ -373,6 +397,7 @@ void ConstraintDock::OnCurveFinished(const std::vector<int>& controls, bool clos
   curve.control_vertices = controls;
   curve.closed = closed;
   SelectRow(set_->Add(std::move(curve)));
+  Q_EMIT SetupEdited(/*live=*/false);
 }
 
 void ConstraintDock::AreaFromSelection() {
@@ -386,12 +411,14 @@ void ConstraintDock::AreaFromSelection() {
   area.faces = faces;
   SelectRow(set_->Add(std::move(area)));
   selection_tool_->Clear();
+  Q_EMIT SetupEdited(/*live=*/false);
 }
 
 void ConstraintDock::FixSelection() {
   set_->SetFixed(selection_tool_->selected());
   status_->setText(tr("%1 vertices fixed").arg(set_->fixed().size()));
   selection_tool_->Clear();
+  Q_EMIT SetupEdited(/*live=*/false);
 }
 
 void ConstraintDock::HandleFromSelection() {
@@ -406,6 +433,7 @@ void ConstraintDock::HandleFromSelection() {
   selection_tool_->Clear();
   SelectRow(row);
   handle_tool_->SetHandle(set_->at(row).vertices, ShownMesh().positions());
+  Q_EMIT SetupEdited(/*live=*/false);
 }
 
 void ConstraintDock::DeleteSelected() {
@@ -413,6 +441,7 @@ void ConstraintDock::DeleteSelected() {
   if (row < 0) return;
   if (curve_tool_->edited_index() == row) curve_tool_->Abandon();
   set_->Remove(row);
+  Q_EMIT SetupEdited(/*live=*/false);
 }
 
 void ConstraintDock::Solve() { StartSolve(/*from_last_result=*/false); }
@@ -422,21 +451,19 @@ void ConstraintDock::SolveFromLastResult() { StartSolve(/*from_last_result=*/tru
 void ConstraintDock::StartSolve(bool from_last_result) {
   live_timer_->stop();
   if (input_.num_vertices() == 0) return;
-  SolveLimits limits;
-  limits.max_iterations = max_iterations_->value();
+  std::optional<Eigen::VectorXd> weights;
+  if (weights_provider_) weights = weights_provider_();
+  if (!weights || weights->size() != input_.num_vertices()) weights = Eigen::VectorXd::Ones(input_.num_vertices());
+  const bool from_result = from_last_result && result_ && result_->positions.rows() == input_.num_vertices();
   formwork::DeformationSetup setup;
   try {
-    setup = formwork::ParseDeformationSetup(set_->ToSetupJson(limits), input_, "constraints");
+    setup = MeshSolveSetup(SetupJson(), input_, *weights, from_result ? &result_->positions : nullptr);
   } catch (const std::exception& error) {
     status_->setText(QString::fromStdString(error.what()));
     return;
   }
-  if (weights_provider_) setup.weights.vertex_weights = weights_provider_();
-  // A result is a valid start for any constraints on the same input (Deform puts the hard
-  // vertices at their new targets itself), so the live solve does not check what it solved.
-  if (from_last_result && result_ && result_->positions.rows() == input_.num_vertices()) {
-    setup.initial_positions = result_->positions;
-  }
+  last_request_from_result_ = from_result;
+  Q_EMIT SolveRequested(from_result);
   runner_->Start(input_, std::move(setup));
 }
 
@@ -445,6 +472,7 @@ void ConstraintDock::Cancel() {
   runner_->Cancel();
   // Take back edits made since the last completed solve's setup, where they are edits of the
   // same constraints (a slider, a handle), so the list matches what the view shows.
+  bool taken_back = false;
   if (!solved_items_.empty() && solved_items_.size() == set_->items().size()) {
     for (int row = 0; row < set_->size(); ++row) {
       ToolConstraint restored = set_->at(row);
@@ -454,9 +482,11 @@ void ConstraintDock::Cancel() {
       if (restored.value != set_->at(row).value || restored.translate != set_->at(row).translate ||
           restored.use_factor != set_->at(row).use_factor) {
         set_->Replace(row, std::move(restored));
+        taken_back = true;
       }
     }
     OnSelectionChanged(selected_row());
+    if (taken_back) Q_EMIT SetupEdited(/*live=*/false);
   }
 }
 
@@ -472,6 +502,7 @@ void ConstraintDock::OnFinished(std::shared_ptr<const formwork::DeformationResul
   progress_->setValue(progress_->maximum());
   ShowShownMesh();
   Q_EMIT ResultShown(result_->positions);
+  Q_EMIT SolveFinished(last_request_from_result_);
 }
 
 void ConstraintDock::OnCancelled(bool superseded) {
@@ -516,13 +547,44 @@ void ConstraintDock::UpdateOverlay() {
 }
 
 void ConstraintDock::StoreIn(formwork::Session& session) const {
-  session.setup = set_->ToSetupJson(SolveLimits{max_iterations_->value(), 2});
-  if (result_) {
-    formwork::SessionResult result;
-    result.positions = result_->positions;
-    result.report = result_->ToJson();
-    session.result = std::move(result);
+  session.setup = SetupJson();
+  if (result_) session.result = MeshSolveResult(*result_);
+}
+
+nlohmann::json ConstraintDock::SetupJson() const {
+  SolveLimits limits;
+  limits.max_iterations = max_iterations_->value();
+  return set_->ToSetupJson(limits);
+}
+
+void ConstraintDock::LoadSetup(const nlohmann::json& setup) {
+  if (curve_tool_->edited_index() >= 0) curve_tool_->Abandon();
+  const std::optional<int> iterations = set_->FromSetupJson(setup);
+  const QSignalBlocker block(max_iterations_);
+  max_iterations_->setValue(iterations ? std::clamp(*iterations, max_iterations_->minimum(), max_iterations_->maximum())
+                                       : SolveLimits().max_iterations);
+  solved_items_.clear();
+  OnSelectionChanged(selected_row());
+}
+
+void ConstraintDock::ShowResult(const std::optional<formwork::Positions>& positions) {
+  if (!positions || positions->rows() != input_.num_vertices()) {
+    if (!result_) return;
+    result_.reset();
+    solved_items_.clear();
+    set_->ClearOutcomes();
+    ShowShownMesh();
+    Q_EMIT ResultShown(input_.positions());
+    return;
   }
+  if (result_ && result_->positions == *positions) return;
+  auto shown = std::make_shared<formwork::DeformationResult>();
+  shown->positions = *positions;
+  result_ = std::move(shown);
+  solved_items_ = set_->items();
+  set_->ClearOutcomes();
+  ShowShownMesh();
+  Q_EMIT ResultShown(result_->positions);
 }
 
 }  // namespace formwork_gui

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <QDockWidget>
 #include <QString>
+#include <nlohmann/json.hpp>
 
 #include "constraint_set.h"
 #include "formwork/deformation.h"
@@ -87,6 +88,16 @@ class ConstraintDock : public QDockWidget {
 
   /// Writes the setup (docs/constraints.md) and the result into a mesh session.
   void StoreIn(formwork::Session& session) const;
+  /// The list as a constraints document with the dock's solver limits (what Solve solves).
+  nlohmann::json SetupJson() const;
+  /// Shows the constraints document `setup` (a session's or a script's setup) as the list
+  /// (ConstraintSet::FromSetupJson; Iterations takes its solver.max_iterations). Not an edit:
+  /// SetupEdited does not fire.
+  void LoadSetup(const nlohmann::json& setup);
+  /// Makes `positions` (`#V x 3`, a result the document got elsewhere: undo, redo, a script)
+  /// the last result, shown and used as the live re-solves' start; nothing clears it. The
+  /// list's achieved values are dropped (they belong to the dock's own solves).
+  void ShowResult(const std::optional<formwork::Positions>& positions);
 
  public Q_SLOTS:
   /// Deforms the input with the current constraints (a running solve is superseded), starting
@@ -107,9 +118,16 @@ class ConstraintDock : public QDockWidget {
   void HandleFromSelection();
 
  Q_SIGNALS:
-  /// After a completed solve was shown (positions `#V x 3`).
+  /// After a completed solve, or a result given by ShowResult, was shown (positions `#V x 3`).
   void ResultShown(const formwork::Positions& positions);
   void ToolActivated();
+  /// The user changed the list (a curve, a cell, a type, Area, Fix, Handle, Delete; `live`:
+  /// the factor slider or a handle drag, whose many small changes form one edit).
+  void SetupEdited(bool live);
+  /// A solve of SetupJson() is about to start (`from_last_result`: a live re-solve).
+  void SolveRequested(bool from_last_result);
+  /// A solve requested last finished and its result is result().
+  void SolveFinished(bool from_last_result);
 
  private:
   void BuildUi();
@@ -155,6 +173,7 @@ class ConstraintDock : public QDockWidget {
   QAction* lasso_select_action_ = nullptr;
   QAction* handle_action_ = nullptr;
   bool rebuilding_ = false;
+  bool last_request_from_result_ = false;  // of the solve started last
   Eigen::Vector3d drag_start_translate_ = Eigen::Vector3d::Zero();
 };
 

@@ -37,21 +37,138 @@ void ConstraintSet::SetFixed(std::vector<int> vertices) {
   std::sort(vertices.begin(), vertices.end());
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
   fixed_ = std::move(vertices);
+  kept_.erase("fixed");  // the tools' set replaces whatever selectors were fixed before
   Q_EMIT Changed();
 }
 
 void ConstraintSet::Clear() {
   items_.clear();
   fixed_.clear();
+  kept_ = nlohmann::json::object();
   Q_EMIT Changed();
 }
 
-nlohmann::json ConstraintSet::ToSetupJson(const SolveLimits& limits, double conformal, double areal) const {
-  nlohmann::json document = nlohmann::json::object();
-  document["weights"] = {{"conformal", conformal}, {"areal", areal}};
+namespace {
+
+bool IsIntList(const nlohmann::json& value) {
+  if (!value.is_array()) return false;
+  for (const nlohmann::json& v : value) {
+    if (!v.is_number_integer()) return false;
+  }
+  return true;
+}
+
+// Whether every key of `entry` is one of `allowed`.
+bool OnlyKeys(const nlohmann::json& entry, std::initializer_list<const char*> allowed) {
+  for (const auto& item : entry.items()) {
+    if (std::none_of(allowed.begin(), allowed.end(), [&](const char* key) { return item.key() == key; })) return false;
+  }
+  return true;
+}
+
+// The item the tools would have made for `entry`, or nothing when they cannot make it.
+std::optional<ToolConstraint> ToolItem(const nlohmann::json& entry) {
+  if (!entry.is_object() || !entry.contains("type") || !entry["type"].is_string()) return std::nullopt;
+  ToolConstraint c;
+  c.type = entry["type"].get<std::string>();
+  if (entry.contains("name")) {
+    if (!entry["name"].is_string()) return std::nullopt;
+    c.name = entry["name"].get<std::string>();
+  }
+  if (entry.contains("weight")) {
+    if (!entry["weight"].is_number()) return std::nullopt;
+    c.weight = entry["weight"].get<double>();
+  }
+  const bool scalar = c.type != "position";
+  if (scalar) {
+    if (entry.contains("factor") == entry.contains("target")) return std::nullopt;
+    const nlohmann::json& value = entry.contains("factor") ? entry["factor"] : entry["target"];
+    if (!value.is_number()) return std::nullopt;
+    c.use_factor = entry.contains("factor");
+    c.value = value.get<double>();
+  }
+  if (IsCurveType(c.type)) {
+    if (!OnlyKeys(entry, {"type", "name", "weight", "factor", "target", "path"})) return std::nullopt;
+    const nlohmann::json& path = entry.value("path", nlohmann::json());
+    if (!path.is_object() || !OnlyKeys(path, {"vertices", "closed"}) || !IsIntList(path.value("vertices", nlohmann::json()))) {
+      return std::nullopt;
+    }
+    if (path.contains("closed") && !path["closed"].is_boolean()) return std::nullopt;
+    c.control_vertices = path["vertices"].get<std::vector<int>>();
+    c.closed = path.value("closed", false);
+  } else if (c.type == "area") {
+    if (!OnlyKeys(entry, {"type", "name", "weight", "factor", "target", "patch"})) return std::nullopt;
+    const nlohmann::json& patch = entry.value("patch", nlohmann::json());
+    if (!patch.is_object() || !OnlyKeys(patch, {"faces"}) || !IsIntList(patch.value("faces", nlohmann::json()))) {
+      return std::nullopt;
+    }
+    c.faces = patch["faces"].get<std::vector<int>>();
+  } else if (c.type == "position") {
+    if (!OnlyKeys(entry, {"type", "name", "weight", "vertices", "translate"})) return std::nullopt;
+    const nlohmann::json& translate = entry.value("translate", nlohmann::json());
+    if (!IsIntList(entry.value("vertices", nlohmann::json())) || !translate.is_array() || translate.size() != 3) {
+      return std::nullopt;
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (!translate[k].is_number()) return std::nullopt;
+      c.translate[k] = translate[k].get<double>();
+    }
+    c.vertices = entry["vertices"].get<std::vector<int>>();
+  } else {
+    return std::nullopt;
+  }
+  return c;
+}
+
+}  // namespace
+
+std::optional<int> ConstraintSet::FromSetupJson(const nlohmann::json& setup) {
+  items_.clear();
+  fixed_.clear();
+  kept_ = nlohmann::json::object();
+  std::optional<int> max_iterations;
+  if (setup.is_object()) {
+    for (const auto& item : setup.items()) {
+      if (item.key() == "constraints") continue;
+      if (item.key() == "fixed" && item.value().is_array() && item.value().size() == 1 && IsIntList(item.value()[0])) {
+        fixed_ = item.value()[0].get<std::vector<int>>();
+        continue;
+      }
+      kept_[item.key()] = item.value();
+    }
+    const nlohmann::json& solver = setup.value("solver", nlohmann::json());
+    if (solver.is_object() && solver.contains("max_iterations") && solver["max_iterations"].is_number_integer()) {
+      max_iterations = solver["max_iterations"].get<int>();
+    }
+    const nlohmann::json& constraints = setup.value("constraints", nlohmann::json());
+    if (constraints.is_array()) {
+      for (const nlohmann::json& entry : constraints) {
+        std::optional<ToolConstraint> item = ToolItem(entry);
+        if (!item) {
+          item = ToolConstraint();
+          item->type = entry.is_object() && entry.contains("type") && entry["type"].is_string()
+                           ? entry["type"].get<std::string>()
+                           : std::string("?");
+          item->raw = entry;
+        }
+        items_.push_back(std::move(*item));
+      }
+    }
+  }
+  Q_EMIT Changed();
+  return max_iterations;
+}
+
+nlohmann::json ConstraintSet::ToSetupJson(const SolveLimits& limits) const {
+  nlohmann::json document = kept_;
+  if (!document.contains("weights")) document["weights"] = {{"conformal", 1.0}, {"areal", 1.0}};
   if (!fixed_.empty()) document["fixed"] = nlohmann::json::array({fixed_});
   nlohmann::json constraints = nlohmann::json::array();
   for (const ToolConstraint& c : items_) {
+    if (!c.raw.is_null()) {
+      constraints.push_back(c.raw);
+      continue;
+    }
     nlohmann::json entry = {{"type", c.type}};
     if (!c.name.empty()) entry["name"] = c.name;
     if (IsCurveType(c.type)) {
@@ -67,7 +184,9 @@ nlohmann::json ConstraintSet::ToSetupJson(const SolveLimits& limits, double conf
     constraints.push_back(std::move(entry));
   }
   document["constraints"] = std::move(constraints);
-  document["solver"] = {{"max_iterations", limits.max_iterations}, {"threads", limits.threads}};
+  if (!document.contains("solver") || !document["solver"].is_object()) document["solver"] = nlohmann::json::object();
+  document["solver"]["max_iterations"] = limits.max_iterations;
+  document["solver"]["threads"] = limits.threads;
   return document;
 }
 

@@ -40,6 +40,10 @@ struct ToolConstraint {
   /// (position: the mean displacement of the handle).
   std::optional<double> target_value;
   std::optional<double> achieved;
+  /// A constraints-file entry the tools cannot edit (a plane path, a sphere patch, an energy
+  /// block, ...: a setup written by a script or read from a session), kept as it was and
+  /// written back unchanged; null for the tools' own constraints.
+  nlohmann::json raw;
 };
 
 /// Whether `type` is defined on a curve.
@@ -74,10 +78,19 @@ class ConstraintSet : public QObject {
   void SetFixed(std::vector<int> vertices);
   void Clear();
 
-  /// The constraints document (docs/constraints.md) of the set: preservation weights as
-  /// given, `fixed`, one entry per constraint in order (so entry i is item i and its report
-  /// label is "constraints[i] (...)"), and the solver limits.
-  nlohmann::json ToSetupJson(const SolveLimits& limits, double conformal = 1.0, double areal = 1.0) const;
+  /// The constraints document (docs/constraints.md) of the set: the other keys of the setup
+  /// it was loaded from (FromSetupJson; preservation weights default to conformal 1 and areal
+  /// 1), `fixed`, one entry per constraint in order (so entry i is item i and its report label
+  /// is "constraints[i] (...)"), and the solver limits over the loaded solver options.
+  nlohmann::json ToSetupJson(const SolveLimits& limits) const;
+  /// Replaces the set by the constraints document `setup` (a JSON object; anything else is an
+  /// empty set): each entry the tools make (a curve given by vertices, a patch given by faces,
+  /// a translated vertex list) becomes an editable item, every other entry a `raw` one; a
+  /// `fixed` list of one vertex list becomes fixed(), other keys are kept for ToSetupJson.
+  /// ToSetupJson(limits) of the result gives `setup` back up to the defaults it spells out
+  /// ("closed": false, the weights, the solver's max_iterations and threads). Returns the
+  /// setup's solver.max_iterations if it has one.
+  std::optional<int> FromSetupJson(const nlohmann::json& setup);
 
   /// Takes target and achieved values from a deformation's report (matched by entry index).
   void SetOutcomes(const std::vector<formwork::ConstraintOutcome>& outcomes);
@@ -92,6 +105,9 @@ class ConstraintSet : public QObject {
  private:
   std::vector<ToolConstraint> items_;
   std::vector<int> fixed_;
+  // The loaded setup's keys the tools do not edit (weights, solver options, description, a
+  // `fixed` of other selectors): written back as they were.
+  nlohmann::json kept_ = nlohmann::json::object();
 };
 
 }  // namespace formwork_gui

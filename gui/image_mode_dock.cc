@@ -30,9 +30,11 @@
 #include "formwork/plugin_loader.h"
 #include "formwork/plugin_registry.h"
 #include "formwork/session_solve.h"
+#include "document_solve.h"
 #include "image_result.h"
 #include "image_view.h"
 #include "main_window.h"
+#include "python_console_echo.h"
 #include "tools/view_picking.h"
 #include "workbench_document.h"
 
@@ -205,15 +207,13 @@ void ImageModeDock::SetTool(Tool tool) {
 void ImageModeDock::OnDocumentReset() {
   if (cancel_) cancel_->store(true);
   last_result_.reset();
+  opened_solve_.reset();
   photo_ = formwork::Image();
   pending_.clear();
-  opened_solve_.reset();
   if (document_.session().kind == formwork::SessionKind::kImage && document_.has_mesh()) {
     try {
       photo_ = formwork::ReadImage(document_.session().source);
       view_->SetPhoto(photo_, document_.source_mesh());
-      status_->setText(tr("%1 x %2 pixels, %3 vertices. Draw constraints, then Deform.")
-                           .arg(photo_.width)
       const formwork::Positions& stored = document_.opened_image_solve_positions();
       if (stored.rows() > 0 && document_.session().result) {
         // The same triangulation the solve ran on: the setup rebuilds it exactly.
@@ -225,6 +225,8 @@ void ImageModeDock::OnDocumentReset() {
           opened_solve_ = OpenedSolve{std::move(solve_mesh), stored, document_.session().result->positions};
         }
       }
+      status_->setText(tr("%1 x %2 pixels, %3 vertices. Draw constraints, then Deform.")
+                           .arg(photo_.width)
                            .arg(photo_.height)
                            .arg(document_.source_mesh().num_vertices()));
     } catch (const std::exception& error) {
@@ -265,8 +267,6 @@ void ImageModeDock::OnFieldChanged(const QString& name) {
   if (name == kSalienceField && tool_ == Tool::kSalience && !stroking_) SetTool(tool_);
 }
 
-void ImageModeDock::OnResultChanged() {
-  const auto& result = document_.session().result;
 const formwork::Mesh* ImageModeDock::SolveMeshOfResult() const {
   const auto& result = document_.session().result;
   if (!active() || !result) return nullptr;
@@ -286,6 +286,8 @@ const formwork::Positions* ImageModeDock::SolvePositionsOfResult() const {
   return last_result_ && mesh == &last_result_->mesh.mesh ? &last_result_->deformed : &opened_solve_->deformed;
 }
 
+void ImageModeDock::OnResultChanged() {
+  const auto& result = document_.session().result;
   if (const formwork::Mesh* solve_mesh = SolveMeshOfResult()) {
     // The result of a solve whose own triangulation is known: shown on it, its edges along
     // the drawn curves.
@@ -322,11 +324,14 @@ void ImageModeDock::OnFactorChanged(double value) {
 }
 
 void ImageModeDock::PushSetup(nlohmann::json setup, const QString& text) {
+  const QString line = QStringLiteral("formwork.gui.set_setup(%1)").arg(PythonLiteral(setup));
   try {
     document_.Push(new SetSetupCommand(&document_, std::move(setup), text));
   } catch (const std::exception& error) {
     status_->setText(QString::fromStdString(error.what()));
+    return;
   }
+  EchoCommand(line);
 }
 
 void ImageModeDock::AddConstraint(nlohmann::json constraint, const QString& text) {
@@ -482,15 +487,20 @@ void ImageModeDock::FinishStroke() {
     document_.PreviewField(kSalienceField, stroke_before_);
     return;
   }
+  std::vector<int> vertices;
+  for (Eigen::Index v = 0; v < stroke_values_.size(); ++v) {
+    const double old = stroke_before_ ? stroke_before_->values[v] : 1.0;
+    if (stroke_values_[v] != old) vertices.push_back(static_cast<int>(v));
+  }
   document_.Push(new SetFieldCommand(&document_, kSalienceField, stroke_before_, after, tr("Paint salience")));
+  EchoCommand(SetFieldValuesLine(kSalienceField, stroke_values_, vertices));
 }
 
 void ImageModeDock::Deform() {
   if (!active() || running()) return;
   const formwork::Session session = document_.session();
   const formwork::Image photo = photo_;
-  const std::string where =
-      document_.session_path().isEmpty() ? session.source : document_.session_path().toStdString();
+  const std::string where = document_.display_path().toStdString();
   int max_iterations = 0;
   try {
     formwork::SessionSolveOptions options;
@@ -553,13 +563,11 @@ void ImageModeDock::OnWorkerDone(std::shared_ptr<const formwork::ImageDeformatio
     return;
   }
   try {
-    formwork::SessionResult stored;
-    stored.positions = MapThroughDeformation(document_.source_mesh().positions(), result->mesh.mesh.positions(),
-                                             result->deformed, result->mesh.mesh.faces());
-    stored.report = result->ToJson();
+    formwork::SessionResult stored = ImageSolveResult(document_.source_mesh(), *result);
     last_result_ = result;
     last_positions_ = stored.positions;
     document_.Push(new SetResultCommand(&document_, std::move(stored), tr("Deform photo")));
+    EchoCommand(QStringLiteral("formwork.gui.solve()"));
   } catch (const std::exception& e) {
     status_->setText(QString::fromStdString(e.what()));
     Q_EMIT deformFailed(QString::fromStdString(e.what()));
@@ -588,14 +596,6 @@ void ImageModeDock::ExportImage(const QString& path) {
     return;
   }
   const formwork::ImageDeformationSetup setup = formwork::ImageSessionSetup(document_.session(), photo_);
-  const formwork::ImageWarp warp = formwork::WarpImage(photo_, document_.source_mesh().positions(), result->positions,
-                                                       document_.source_mesh().faces(), setup.output);
-  formwork::WriteImage(warp.image, target);
-}
-
-void ImageModeDock::ExportImageWithDialog() {
-  const QString path = QFileDialog::getSaveFileName(this, tr("Export deformed photo"), QString(),
-                                                    tr("Images (*.png *.jpg *.jpeg)"));
   if (const formwork::Mesh* solve_mesh = SolveMeshOfResult()) {
     // A reopened session solved elsewhere: the render DeformImage made of that solve.
     const formwork::ImageWarp warp = formwork::WarpImage(photo_, solve_mesh->positions(), *SolvePositionsOfResult(),
@@ -605,6 +605,14 @@ void ImageModeDock::ExportImageWithDialog() {
   }
   // A result without its solve's triangulation (saved by the workbench, or set by a script):
   // rendered on the document's mesh.
+  const formwork::ImageWarp warp = formwork::WarpImage(photo_, document_.source_mesh().positions(), result->positions,
+                                                       document_.source_mesh().faces(), setup.output);
+  formwork::WriteImage(warp.image, target);
+}
+
+void ImageModeDock::ExportImageWithDialog() {
+  const QString path = QFileDialog::getSaveFileName(this, tr("Export deformed photo"), QString(),
+                                                    tr("Images (*.png *.jpg *.jpeg)"));
   if (path.isEmpty()) return;
   try {
     ExportImage(path);

@@ -43,6 +43,7 @@
 #include "paint_dock.h"
 #include "paint_tool.h"
 #include "paneling_dock.h"
+#include "tools/constraint_document_link.h"
 #include "tools/tool_docks.h"
 #ifdef FORMWORK_GUI_HAVE_PYTHON
 #include "python_console_host.h"
@@ -267,6 +268,11 @@ void MainWindow::CreateActions() {
 
 void MainWindow::CreateToolDocks() {
   tool_docks_ = new ToolDocks(*this, *view_, document_->undo_stack(), formwork::GlobalPluginRegistry());
+  // The constraint list is the document's setup and each solve its result, both ways.
+  constraint_link_ = new ConstraintDocumentLink(tool_docks_->constraints(), *document_, this);
+  // Before Edit > Undo and Redo echo their lines (python_console_action_echo.cc connects later).
+  connect(undo_action_, &QAction::triggered, constraint_link_, &ConstraintDocumentLink::FlushEcho);
+  connect(redo_action_, &QAction::triggered, constraint_link_, &ConstraintDocumentLink::FlushEcho);
   // Closed until the user opens them (View > Panels or the Tools toolbar), like the console:
   // a first start shows the whole view.
   for (QDockWidget* dock : {static_cast<QDockWidget*>(&tool_docks_->constraints()),
@@ -305,18 +311,6 @@ void MainWindow::CreateToolDocks() {
     paint.SetMeshAndValues(mesh, field->values);
     loading_tool_state_ = false;
   });
-}
-
-void MainWindow::StoreToolStateInDocument() {
-  // The constraint dock keeps its constraint list and last solve itself; a session saved after
-  // using it must hold them. Untouched (no constraint, no solve), the document's own setup and
-  // result (e.g. from the opened session) stay.
-  ConstraintDock& constraints = tool_docks_->constraints();
-  if (constraints.constraints().size() == 0 && !constraints.result()) return;
-  formwork::Session from_tools = document_->session();
-  constraints.StoreIn(from_tools);
-  document_->ApplySetup(from_tools.setup);
-  if (from_tools.result) document_->ApplyResult(from_tools.result);
 }
 
 void MainWindow::CreateDocks() {
@@ -466,7 +460,6 @@ bool MainWindow::SaveSessionAs(const QString& chosen) {
   view["camera"] = CameraToJson(view_->renderer()->GetActiveCamera());
   document_->SetViewState(view);
   try {
-    StoreToolStateInDocument();
     document_->SaveAs(path);
   } catch (const std::exception& error) {
     QMessageBox::critical(this, tr("Cannot save session"), QString::fromStdString(error.what()));
@@ -567,6 +560,13 @@ bool MainWindow::ShowMap(const QString& id) {
 
 void MainWindow::OnRangeChanged(MapRange range) {
   if (current_map_.isEmpty()) return;
+  view_->SetScalarRange(range);
+  histogram_->SetData(current_values_, range, view_->lookup_table());
+}
+
+void MainWindow::OnDocumentReset() {
+  maps_->Invalidate();
+  view_->SetMesh(document_->mesh());
   if (document_->session().kind == formwork::SessionKind::kImage && document_->has_mesh()) {
     // The photo on its triangulation, as the image mode's view shows it (the shown mesh is the
     // deformed one when there is a result: the photo then appears deformed).
@@ -577,17 +577,11 @@ void MainWindow::OnRangeChanged(MapRange range) {
       statusBar()->showMessage(QString::fromStdString(error.what()), kStatusMessageMs);
     }
   }
-  view_->SetScalarRange(range);
-  histogram_->SetData(current_values_, range, view_->lookup_table());
-}
-
-void MainWindow::OnDocumentReset() {
-  maps_->Invalidate();
-  view_->SetMesh(document_->mesh());
   loading_tool_state_ = true;
   tool_docks_->SetMesh(document_->source_mesh());
   try {
     tool_docks_->LoadFrom(document_->session(), document_->session_path().toStdString());
+    constraint_link_->LoadFromDocument();
     loading_tool_state_ = false;
   } catch (const std::exception& error) {
     loading_tool_state_ = false;

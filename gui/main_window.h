@@ -28,6 +28,7 @@ class QMenu;
 
 namespace formwork_gui {
 
+class ConstraintDocumentLink;
 class ToolDocks;
 
 class HistogramWidget;
@@ -108,7 +109,6 @@ class MainWindow : public QMainWindow {
  private:
   void CreateActions();
   void CreateToolDocks();
-  void StoreToolStateInDocument();
   void CreateDocks();
   void RestoreViewOptions();
   void SaveViewOption(const char* key, const QVariant& value) const;
@@ -125,9 +125,11 @@ class MainWindow : public QMainWindow {
   bool use_settings_;
   WorkbenchDocument* document_ = nullptr;
   std::unique_ptr<WorkbenchMaps> maps_;
-  // The constraint and painting docks; they keep their own constraint list and stroke
-  // history, written into the session on save and read back on open.
+  // The constraint and painting docks. The constraint list is the document's setup and its
+  // solves the document's result (constraint_link_); the painted weights its
+  // "adaptive_weights" field (CreateToolDocks).
   ToolDocks* tool_docks_ = nullptr;
+  ConstraintDocumentLink* constraint_link_ = nullptr;
   // True while the brush is given the document's field (its echo must not come back).
   bool loading_tool_state_ = false;
   MeshView* view_ = nullptr;

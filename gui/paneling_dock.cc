@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <exception>
 #include <filesystem>
+#include <numeric>
 
 #include <QAction>
 #include <QCheckBox>
@@ -61,22 +62,6 @@ QDoubleSpinBox* Spin(QWidget* parent, double min, double max, double value, doub
   return spin;
 }
 
-// `text` as a double-quoted Python literal (backslashes, quotes and control characters escaped).
-QString PythonStringLiteral(const std::string& text) {
-  QString out = QStringLiteral("\"");
-  for (const QChar c : QString::fromStdString(text)) {
-    if (c == QLatin1Char('\\') || c == QLatin1Char('"')) {
-      out += QLatin1Char('\\');
-      out += c;
-    } else if (c.unicode() < 0x20) {
-      out += QStringLiteral("\\x%1").arg(c.unicode(), 2, 16, QLatin1Char('0'));
-    } else {
-      out += c;
-    }
-  }
-  return out + QLatin1Char('"');
-}
-
 bool HasPanels(const formwork::Session& session) {
   return session.kind == formwork::SessionKind::kPaneling && session.result && session.result->report.is_object() &&
          session.result->report.contains("panel_results");
@@ -96,6 +81,36 @@ formwork::SessionField SampleField(const std::vector<formwork::SampleOutcome>& s
 }
 
 }  // namespace
+
+void PushPanelingRun(WorkbenchDocument& document, const PanelingRun& run, const formwork::SessionResult& result) {
+  const std::string mode = formwork::PanelingModeName(run.mode);
+  const std::vector<formwork::SampleOutcome>& samples = run.result.sample_thresholds.samples;
+  QUndoStack* undo = document.undo_stack();
+  // One undo step: the mode used (the engine's setup of a paneling session), the report and
+  // the per-sample outcomes.
+  undo->beginMacro(QObject::tr("Paneling (%1, %2 panels)").arg(QString::fromStdString(mode)).arg(run.result.panels.size()));
+  nlohmann::json setup = document.session().setup.is_object() ? document.session().setup : nlohmann::json::object();
+  if (setup.value("mode", std::string()) != mode) {
+    setup["mode"] = mode;
+    document.Push(new SetSetupCommand(&document, setup, QObject::tr("Paneling mode")));
+  }
+  using Outcome = formwork::SampleOutcome;
+  document.Push(new SetFieldCommand(&document, kSampleDivergenceField, SampleField(samples, 1000.0, &Outcome::divergence)));
+  document.Push(new SetFieldCommand(&document, kSampleKinkField, SampleField(samples, 180.0 / M_PI, &Outcome::kink)));
+  document.Push(new SetFieldCommand(&document, kSampleDivergenceThresholdField,
+                                    SampleField(samples, 1000.0, &Outcome::divergence_threshold)));
+  document.Push(new SetFieldCommand(&document, kSampleKinkThresholdField,
+                                    SampleField(samples, 180.0 / M_PI, &Outcome::kink_threshold)));
+  document.Push(new SetResultCommand(&document, result, QObject::tr("Paneling result")));
+  undo->endMacro();
+}
+
+formwork::SessionResult PanelingRunResult(const PanelingRun& run) {
+  formwork::SessionResult result;
+  result.report = formwork::PanelingReportJson(run.result, run.design);
+  result.report["mode"] = formwork::PanelingModeName(run.mode);
+  return result;
+}
 
 nlohmann::json StoredGroundPaths(const WorkbenchDocument& document) {
   const nlohmann::json& view = document.session().view;
@@ -138,6 +153,9 @@ PanelingPanel::PanelingPanel(MainWindow& window, const formwork::PluginRegistry&
   runner_ = new PanelingRunner(registry_, this);
   overlay_ = std::make_unique<PanelingOverlay>(*window.view());
   brush_ = new ThresholdBrush(*window.view(), document_, this);
+  connect(brush_, &ThresholdBrush::StrokeFinished, this, [this](const std::vector<int>& vertices) {
+    EchoCommand(SetFieldValuesLine(kKinkThresholdField, brush_->CurrentValues(), vertices, brush_->unpainted_value()));
+  });
   paths_ = new GroundPathTool(*window.view(), this);
 
   auto* layout = new QVBoxLayout(this);
@@ -461,15 +479,8 @@ bool PanelingPanel::Run() {
   progress_->setValue(0);
   step_->setText(tr("starting %1").arg(QString::fromStdString(formwork::PanelingModeName(mode))));
   run_generation_ = document_generation_;
-  // The console's equivalent, when there is one: without painted thresholds the run is
-  // formwork.panel on the design file (with them, the design the run reads exists only here).
-  if (!document_.field(kKinkThresholdField)) {
-    EchoCommand(QStringLiteral("formwork.panel(%1, mode=%2, threads=%3)")
-                    .arg(PythonStringLiteral(document_.session().source),
-                         PythonStringLiteral(formwork::PanelingModeName(mode)))
-                    .arg(threads_->value()));
-  }
-  runner_->Start(std::move(design), mode, threads_->value());
+  run_threads_ = threads_->value();
+  runner_->Start(std::move(design), mode, run_threads_);
   return true;
 }
 
@@ -507,15 +518,13 @@ void PanelingPanel::OnFinished(std::shared_ptr<const PanelingRun> run) {
   }
   formwork::SessionResult result;
   try {
-    result.report = formwork::PanelingReportJson(run->result, run->design);
+    result = PanelingRunResult(*run);
   } catch (const std::exception& e) {
     ShowMessage(QString::fromStdString(e.what()), true);
     DropPendingExport(QString::fromStdString(e.what()));
     Q_EMIT RunFailed(QString::fromStdString(e.what()));
     return;
   }
-  const std::string mode = formwork::PanelingModeName(run->mode);
-  result.report["mode"] = mode;
   last_run_ = run;
   progress_->setValue(progress_->maximum());
   // The run's own geometry: each panel's trim loop and each sample at its final position (the
@@ -529,25 +538,12 @@ void PanelingPanel::OnFinished(std::shared_ptr<const PanelingRun> run) {
   for (size_t l = 0; l < outcomes.size(); ++l) positions.row(static_cast<Eigen::Index>(l)) = outcomes[l].position.transpose();
   overlay_->SetGeometry(std::move(loops), std::move(positions));
   geometry_ready_ = true;
-  const std::vector<formwork::SampleOutcome>& samples = run->result.sample_thresholds.samples;
-  QUndoStack* undo = document_.undo_stack();
-  // One undo step: the mode used (the engine's setup of a paneling session), the report and
-  // the per-sample outcomes.
-  undo->beginMacro(tr("Paneling (%1, %2 panels)").arg(QString::fromStdString(mode)).arg(run->result.panels.size()));
-  nlohmann::json setup = document_.session().setup.is_object() ? document_.session().setup : nlohmann::json::object();
-  if (setup.value("mode", std::string()) != mode) {
-    setup["mode"] = mode;
-    document_.Push(new SetSetupCommand(&document_, setup, tr("Paneling mode")));
-  }
-  using Outcome = formwork::SampleOutcome;
-  document_.Push(new SetFieldCommand(&document_, kSampleDivergenceField, SampleField(samples, 1000.0, &Outcome::divergence)));
-  document_.Push(new SetFieldCommand(&document_, kSampleKinkField, SampleField(samples, 180.0 / M_PI, &Outcome::kink)));
-  document_.Push(new SetFieldCommand(&document_, kSampleDivergenceThresholdField,
-                                     SampleField(samples, 1000.0, &Outcome::divergence_threshold)));
-  document_.Push(new SetFieldCommand(&document_, kSampleKinkThresholdField,
-                                     SampleField(samples, 180.0 / M_PI, &Outcome::kink_threshold)));
-  document_.Push(new SetResultCommand(&document_, result, tr("Paneling result")));
-  undo->endMacro();
+  PushPanelingRun(document_, *run, result);
+  // The console's equivalent: the same run of the session's design, its painted or computed
+  // kink thresholds included (PanelingSessionDesign), stored the same way.
+  EchoCommand(QStringLiteral("formwork.gui.solve(mode=%1, threads=%2)")
+                  .arg(PythonString(QString::fromStdString(formwork::PanelingModeName(run->mode))))
+                  .arg(run_threads_));
   step_->setText(tr("done: %1 panels, %2 molds, cost %3 in %4 s")
                      .arg(run->result.panels.size())
                      .arg(run->result.molds.size())
@@ -705,6 +701,10 @@ bool PanelingPanel::ComputeVisibilityThresholds() {
       field.values = values;
       self->document_.Push(new SetFieldCommand(&self->document_, kKinkThresholdField, field,
                                                tr("Kink thresholds from ground paths")));
+      // Every vertex gets a computed value: the line names them all.
+      std::vector<int> all(static_cast<size_t>(values.size()));
+      std::iota(all.begin(), all.end(), 0);
+      EchoCommand(SetFieldValuesLine(kKinkThresholdField, values, all));
       self->window_.ShowMap(QStringLiteral("field:") + kKinkThresholdField);
       self->step_->setText(tr("kink thresholds from visibility: %1 to %2 deg")
                                .arg(values.minCoeff(), 0, 'g', 3)

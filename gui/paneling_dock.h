@@ -158,6 +158,7 @@ class PanelingPanel : public QWidget {
   // in the next one (the user opened another file meanwhile).
   int document_generation_ = 0;
   int run_generation_ = -1;
+  int run_threads_ = 1;  // of the run going on (its echoed line names them)
   std::thread visibility_worker_;
   // Set while the tool is given the document's paths (undo, redo, a new document), whose
   // PathsChanged is then not a new edit.
@@ -189,6 +190,14 @@ class PanelingPanel : public QWidget {
   QPushButton* visibility_button_ = nullptr;
   QPushButton* export_button_ = nullptr;
 };
+
+/// What a finished run stores in a paneling session: the report (PanelingReportJson of the
+/// run's result and design, with "mode"); positions stay empty.
+formwork::SessionResult PanelingRunResult(const PanelingRun& run);
+/// Stores a finished run in `document` as one undo step: the setup's "mode", the per-sample
+/// fields (divergence and kink, achieved and thresholds) and `result` (PanelingRunResult).
+/// What the dock's Run and formwork.gui.solve() on a paneling session both do.
+void PushPanelingRun(WorkbenchDocument& document, const PanelingRun& run, const formwork::SessionResult& result);
 
 /// Creates the paneling panel in `window`: a dock "Paneling" (closed until shown, listed in
 /// View > Panels) and Tools > Paneling to open it. Returns the panel (owned by the window).

@@ -55,10 +55,7 @@ void InstallActionEcho(MainWindow& window) {
     PaintTool* paint = &docks->paint().tool();
     QObject::connect(paint, &PaintTool::StrokeFinished, toggle, [paint](const std::vector<int>& vertices) {
       if (vertices.empty()) return;
-      QStringList items;
-      for (int v : vertices) items << QString("%1: %2").arg(v).arg(PythonFloat(paint->values()[v]));
-      EchoCommand(QString("formwork.gui.set_field_values(%1, {%2})")
-                      .arg(PythonString(QString::fromLatin1(kAdaptiveWeightsField)), items.join(", ")));
+      EchoCommand(SetFieldValuesLine(kAdaptiveWeightsField, paint->values(), vertices));
     });
   }
 }

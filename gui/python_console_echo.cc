@@ -2,6 +2,7 @@
 #include "python_console_echo.h"
 
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 #include <QLocale>
@@ -85,6 +86,40 @@ QString PythonFloat(double value) {
   // "2" would be an int in Python: keep it a float.
   if (!text.contains('.') && !text.contains('e') && !text.contains("inf") && !text.contains("nan")) text += ".0";
   return text;
+}
+
+QString PythonLiteral(const nlohmann::json& value) {
+  switch (value.type()) {
+    case nlohmann::json::value_t::null: return QStringLiteral("None");
+    case nlohmann::json::value_t::boolean: return value.get<bool>() ? QStringLiteral("True") : QStringLiteral("False");
+    case nlohmann::json::value_t::number_integer: return QString::number(value.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return QString::number(value.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: return PythonFloat(value.get<double>());
+    case nlohmann::json::value_t::string: return PythonString(QString::fromStdString(value.get<std::string>()));
+    case nlohmann::json::value_t::array: {
+      QStringList items;
+      for (const nlohmann::json& item : value) items << PythonLiteral(item);
+      return QStringLiteral("[%1]").arg(items.join(QStringLiteral(", ")));
+    }
+    case nlohmann::json::value_t::object: {
+      QStringList items;
+      for (const auto& item : value.items()) {
+        items << PythonString(QString::fromStdString(item.key())) + QStringLiteral(": ") + PythonLiteral(item.value());
+      }
+      return QStringLiteral("{%1}").arg(items.join(QStringLiteral(", ")));
+    }
+    default: return QStringLiteral("None");  // binary and discarded values never occur in a setup
+  }
+}
+
+QString SetFieldValuesLine(const std::string& name, const Eigen::VectorXd& values, const std::vector<int>& vertices,
+                           double blank) {
+  QStringList items;
+  for (int v : vertices) items << QStringLiteral("%1: %2").arg(v).arg(PythonFloat(values[v]));
+  QString line = QStringLiteral("formwork.gui.set_field_values(%1, {%2}")
+                     .arg(PythonString(QString::fromStdString(name)), items.join(QStringLiteral(", ")));
+  if (blank != 1.0) line += QStringLiteral(", blank=%1").arg(PythonFloat(blank));
+  return line + QLatin1Char(')');
 }
 
 }  // namespace formwork_gui

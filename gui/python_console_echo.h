@@ -5,9 +5,13 @@
 #pragma once
 
 #include <functional>
+#include <string>
+#include <vector>
 
+#include <Eigen/Core>
 #include <QString>
 #include <QStringList>
+#include <nlohmann/json.hpp>
 
 namespace formwork_gui {
 
@@ -39,6 +43,18 @@ QString PythonString(const QString& text);
 /// `value` as a Python float literal that reads back as the same double (repr's shortest
 /// round-trip text: "0.1", "1e-07", "2.0").
 QString PythonFloat(double value);
+
+/// `value` as a Python literal that evaluates to the same data as json.loads would give
+/// (None, True, False, ints, floats as PythonFloat, str as PythonString, lists, dicts): how a
+/// setup (a constraints document) appears in an echoed line.
+QString PythonLiteral(const nlohmann::json& value);
+
+/// The line that sets field `name` at `vertices` to their `values` (`values[v]` for each v):
+/// formwork.gui.set_field_values("name", {v: value, ...}) with shortest round-trip floats,
+/// plus `, blank=...` when the field's unpainted value is not 1 (what other vertices get when
+/// the field does not exist yet).
+QString SetFieldValuesLine(const std::string& name, const Eigen::VectorXd& values, const std::vector<int>& vertices,
+                           double blank = 1.0);
 
 constexpr int kEchoBacklog = 1000;
 

@@ -9,10 +9,20 @@
 #include <QVBoxLayout>
 #include <vtkRenderWindow.h>
 
+#include "document_solve.h"
+#include "formwork/deformation.h"
 #include "formwork/error.h"
+#include "formwork/image.h"
+#include "formwork/image_deformation.h"
+#include "formwork/paneling.h"
+#include "formwork/paneling_output.h"
+#include "formwork/paneling_session.h"
+#include "formwork/plugin_loader.h"
 #include "formwork/session.h"
+#include "formwork/session_solve.h"
 #include "main_window.h"
 #include "paint_tool.h"
+#include "paneling_dock.h"
 #include "python_console_action_echo.h"
 #include "mesh_view.h"
 #include "python_console.h"
@@ -95,14 +105,15 @@ void MainWindowScriptHost::Undo() { window_->document()->undo_stack()->undo(); }
 
 void MainWindowScriptHost::Redo() { window_->document()->undo_stack()->redo(); }
 
-void MainWindowScriptHost::SetFieldValues(const std::string& name, const std::map<int, double>& values) {
+void MainWindowScriptHost::SetFieldValues(const std::string& name, const std::map<int, double>& values, double blank) {
   WorkbenchDocument* document = window_->document();
   if (!document->has_mesh()) throw formwork::Error("formwork.gui.set_field_values", "no mesh is open");
+  if (!std::isfinite(blank)) throw formwork::Error("formwork.gui.set_field_values", "blank is not finite");
   const int num_vertices = document->source_mesh().num_vertices();
   const FieldValue before = document->field(name);
   formwork::SessionField after;
   after.values = before && before->values.size() == num_vertices ? before->values
-                                                                 : Eigen::VectorXd::Ones(num_vertices);
+                                                                 : Eigen::VectorXd::Constant(num_vertices, blank);
   for (const auto& [vertex, value] : values) {
     if (vertex < 0 || vertex >= num_vertices) {
       throw formwork::Error("formwork.gui.set_field_values", "vertex " + std::to_string(vertex) +
@@ -118,6 +129,103 @@ void MainWindowScriptHost::SetFieldValues(const std::string& name, const std::ma
   }
   document->Push(new SetFieldCommand(document, name, before, FieldValue(std::move(after)),
                                      QString("Set %1 from the console").arg(QString::fromStdString(name))));
+}
+
+std::string MainWindowScriptHost::SetupJson() const {
+  const WorkbenchDocument* document = window_->document();
+  if (!document->has_mesh()) throw formwork::Error("formwork.gui.setup", "no document is open");
+  const nlohmann::json& setup = document->session().setup;
+  return (setup.is_null() ? nlohmann::json::object() : setup).dump();
+}
+
+void MainWindowScriptHost::SetSetup(const std::string& json_text) {
+  const char* const kWhere = "formwork.gui.set_setup";
+  WorkbenchDocument* document = window_->document();
+  if (!document->has_mesh()) throw formwork::Error(kWhere, "no document is open");
+  nlohmann::json setup;
+  try {
+    setup = nlohmann::json::parse(json_text);
+  } catch (const nlohmann::json::exception& e) {
+    throw formwork::Error(kWhere, std::string("not JSON: ") + e.what());
+  }
+  if (!setup.is_object()) throw formwork::Error(kWhere, "the setup must be a dict");
+  // Refused here, with the engine's one line, rather than at the next solve.
+  formwork::Session checked = document->session();
+  checked.setup = setup;
+  switch (checked.kind) {
+    case formwork::SessionKind::kMesh:
+      formwork::ParseDeformationSetup(setup, document->source_mesh(), kWhere);
+      break;
+    case formwork::SessionKind::kImage: {
+      formwork::SessionSolveOptions options;
+      options.where = document->display_path().toStdString();  // also where relative paths start
+      formwork::ImageSessionSetup(checked, formwork::ReadImage(checked.source), options);
+      break;
+    }
+    case formwork::SessionKind::kPaneling:
+      if (setup.contains("mode")) {
+        if (!setup["mode"].is_string()) throw formwork::Error(kWhere, "mode must be a string");
+        formwork::ParsePanelingMode(setup["mode"].get<std::string>(), kWhere);
+      }
+      break;
+  }
+  document->Push(new SetSetupCommand(document, std::move(setup), "Set the setup from the console"));
+}
+
+void MainWindowScriptHost::Solve(const SolveRequest& request) {
+  const char* const kWhere = "formwork.gui.solve";
+  WorkbenchDocument* document = window_->document();
+  if (!document->has_mesh()) throw formwork::Error(kWhere, "no document is open");
+  const formwork::Session& session = document->session();
+  const formwork::PluginRegistry& registry = formwork::GlobalPluginRegistry();
+  const std::string where = document->display_path().toStdString();
+  if (session.kind != formwork::SessionKind::kPaneling && (!request.mode.empty() || request.threads != 0)) {
+    throw formwork::Error(kWhere, "mode and threads are for paneling sessions");
+  }
+  if (request.threads < 0) throw formwork::Error(kWhere, "threads must be at least 1");
+  if (session.kind != formwork::SessionKind::kMesh && request.from_last_result) {
+    throw formwork::Error(kWhere, "from_last_result is for mesh sessions");
+  }
+  switch (session.kind) {
+    case formwork::SessionKind::kMesh: {
+      const formwork::Mesh& input = document->source_mesh();
+      const FieldValue painted = document->field(kAdaptiveWeightsField);
+      const Eigen::VectorXd weights = painted && painted->domain == "vertex" && painted->values.size() == input.num_vertices()
+                                          ? painted->values
+                                          : Eigen::VectorXd::Ones(input.num_vertices());
+      const bool from_result = request.from_last_result && session.result && session.result->positions.rows() == input.num_vertices();
+      const formwork::DeformationSetup setup =
+          MeshSolveSetup(session.setup, input, weights, from_result ? &session.result->positions : nullptr);
+      const formwork::DeformationResult result = formwork::Deform(input, setup, registry);
+      document->Push(new SetResultCommand(document, MeshSolveResult(result), "Solve from the console"));
+      break;
+    }
+    case formwork::SessionKind::kImage: {
+      const formwork::Image photo = formwork::ReadImage(session.source);
+      formwork::SessionSolveOptions options;
+      options.where = where;
+      options.num_threads = 2;
+      const formwork::ImageDeformationSetup setup = formwork::ImageSessionSetup(session, photo, options);
+      const formwork::ImageDeformationResult result = formwork::DeformImage(photo, setup, registry);
+      document->Push(new SetResultCommand(document, ImageSolveResult(document->source_mesh(), result),
+                                          "Deform photo from the console"));
+      break;
+    }
+    case formwork::SessionKind::kPaneling: {
+      PanelingRun run;
+      run.mode = formwork::ParsePanelingMode(
+          !request.mode.empty() ? request.mode : session.setup.is_object() ? session.setup.value("mode", std::string("full"))
+                                                                             : std::string("full"),
+          kWhere);
+      formwork::PanelingOptions options;
+      options.mode = run.mode;
+      options.num_threads = request.threads > 0 ? request.threads : 2;
+      run.design = formwork::PanelingSessionDesign(session, where);
+      run.result = formwork::RunPaneling(run.design, registry, options);
+      PushPanelingRun(*document, run, PanelingRunResult(run));
+      break;
+    }
+  }
 }
 
 namespace {

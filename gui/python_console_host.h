@@ -51,7 +51,16 @@ class MainWindowScriptHost : public ScriptHost {
   void Redo() override;
   /// One SetFieldCommand with the changed values; refuses unknown vertices and non-finite
   /// values (adaptive_weights: values <= 0 too, as the brush and the solve do).
-  void SetFieldValues(const std::string& name, const std::map<int, double>& values) override;
+  void SetFieldValues(const std::string& name, const std::map<int, double>& values, double blank) override;
+  std::string SetupJson() const override;
+  /// A SetSetupCommand; refuses what formwork::ParseDeformationSetup (mesh sessions),
+  /// formwork::ImageSessionSetup (image sessions) or the paneling mode refuses.
+  void SetSetup(const std::string& json_text) override;
+  /// Mesh sessions: MeshSolveSetup (document_solve.h) of the setup and the "adaptive_weights"
+  /// field, formwork::Deform, MeshSolveResult. Image sessions: formwork::ImageSessionSetup,
+  /// formwork::DeformImage, ImageSolveResult. Paneling sessions: formwork::PanelingSessionDesign,
+  /// formwork::RunPaneling, PushPanelingRun. The engine's failures are formwork::Error.
+  void Solve(const SolveRequest& request) override;
 
  private:
   MainWindow* window_;

@@ -61,9 +61,12 @@ void ScriptHost::Save(const std::string&) { throw formwork::Error("formwork.gui.
 void ScriptHost::ShowMap(const std::string&) { throw formwork::Error("formwork.gui.show_map", "this console has no window"); }
 void ScriptHost::Undo() { throw formwork::Error("formwork.gui.undo", "this console has no window"); }
 void ScriptHost::Redo() { throw formwork::Error("formwork.gui.redo", "this console has no window"); }
-void ScriptHost::SetFieldValues(const std::string&, const std::map<int, double>&) {
+void ScriptHost::SetFieldValues(const std::string&, const std::map<int, double>&, double) {
   throw formwork::Error("formwork.gui.set_field_values", "this console has no window");
 }
+std::string ScriptHost::SetupJson() const { throw formwork::Error("formwork.gui.setup", "this console has no window"); }
+void ScriptHost::SetSetup(const std::string&) { throw formwork::Error("formwork.gui.set_setup", "this console has no window"); }
+void ScriptHost::Solve(const SolveRequest&) { throw formwork::Error("formwork.gui.solve", "this console has no window"); }
 
 ScriptHost* SetScriptHost(ScriptHost* host) {
   ScriptHost* previous = current_host;
@@ -115,8 +118,19 @@ PYBIND11_EMBEDDED_MODULE(_formwork_gui, m) {
   m.def("show_map", [](const std::string& id) { Call([&] { Host("show_map").ShowMap(id); }); });
   m.def("undo", [] { Call([] { Host("undo").Undo(); }); });
   m.def("redo", [] { Call([] { Host("redo").Redo(); }); });
-  m.def("set_field_values", [](const std::string& name, const std::map<int, double>& values) {
-    Call([&] { Host("set_field_values").SetFieldValues(name, values); });
+  m.def("set_field_values", [](const std::string& name, const std::map<int, double>& values, double blank) {
+    Call([&] { Host("set_field_values").SetFieldValues(name, values, blank); });
+  });
+  m.def("setup_json", [] { return Call([] { return Host("setup").SetupJson(); }); });
+  m.def("set_setup_json", [](const std::string& text) { Call([&] { Host("set_setup").SetSetup(text); }); });
+  m.def("solve", [](bool from_last_result, const std::string& mode, int threads) {
+    Call([&] {
+      formwork_gui::ScriptHost::SolveRequest request;
+      request.from_last_result = from_last_result;
+      request.mode = mode;
+      request.threads = threads;
+      Host("solve").Solve(request);
+    });
   });
   m.def("session_file", [] { return Call([] { return Host("session_file").SessionFile(); }); });
   m.def("source_file", [] { return Call([] { return Host("source_file").SourceFile(); }); });

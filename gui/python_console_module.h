@@ -50,8 +50,25 @@ class ScriptHost {
   virtual void Undo();
   virtual void Redo();
   /// One undoable edit of the per-vertex field `name`: `values` maps vertex ids to new values;
-  /// the others keep theirs (1 where the field did not exist yet, the brush's blank value).
-  virtual void SetFieldValues(const std::string& name, const std::map<int, double>& values);
+  /// the others keep theirs (`blank` where the field did not exist yet: 1 for the weight
+  /// brushes, the design's kink threshold for kink_threshold_deg).
+  virtual void SetFieldValues(const std::string& name, const std::map<int, double>& values, double blank);
+  /// The open document's setup (a constraints document for mesh sessions, docs/constraints.md;
+  /// an image constraints document for image sessions) as JSON text.
+  virtual std::string SetupJson() const;
+  /// One undoable edit replacing the setup by the JSON object `json_text`, checked as the
+  /// session's kind reads it (formwork::Error with the engine's one line if it does not parse).
+  virtual void SetSetup(const std::string& json_text);
+  /// What a solve of the open document runs: the constraint dock's Solve (mesh sessions;
+  /// from_last_result: its live re-solve from the last result), the image mode's Deform, or
+  /// the paneling dock's Run (`mode`, `threads`; empty / 0: the setup's mode, 2 threads).
+  struct SolveRequest {
+    bool from_last_result = false;
+    std::string mode;
+    int threads = 0;
+  };
+  /// Runs it on the GUI thread and stores the result as the button does (one undo step).
+  virtual void Solve(const SolveRequest& request);
 };
 
 /// Makes `host` what formwork.gui talks to (nullptr: nothing, and formwork.gui's calls raise

@@ -162,13 +162,28 @@ void SetFieldCommand::redo() { document()->ApplyField(name_, after_); }
 void SetFieldCommand::undo() { document()->ApplyField(name_, before_); }
 
 SetSetupCommand::SetSetupCommand(WorkbenchDocument* document, nlohmann::json setup,
-                                 const QString& text)
+                                 const QString& text, bool live)
     : DocumentCommand(document, text.isEmpty() ? QObject::tr("Change constraints") : text),
       before_(document->session().setup),
-      after_(std::move(setup)) {}
+      after_(std::move(setup)),
+      live_(live) {}
 
 void SetSetupCommand::redo() { document()->ApplySetup(after_); }
 void SetSetupCommand::undo() { document()->ApplySetup(before_); }
+
+namespace {
+// QUndoStack merges commands of equal id (-1: never); only live setup edits have one.
+constexpr int kLiveSetupEditId = 0x5e7;
+}  // namespace
+
+int SetSetupCommand::id() const { return live_ ? kLiveSetupEditId : -1; }
+
+bool SetSetupCommand::mergeWith(const QUndoCommand* other) {
+  const auto* next = dynamic_cast<const SetSetupCommand*>(other);
+  if (next == nullptr || !live_ || !next->live_) return false;
+  after_ = next->after_;  // before_ stays: undo goes back to before the gesture
+  return true;
+}
 
 SetSelectionCommand::SetSelectionCommand(WorkbenchDocument* document, std::vector<int> vertices,
                                          const QString& text)

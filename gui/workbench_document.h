@@ -172,16 +172,21 @@ class SetFieldCommand : public DocumentCommand {
 };
 
 /// Replaces the setup document (the constraint set: a constraints file's JSON for mesh
-/// sessions, docs/constraints.md).
+/// sessions, docs/constraints.md). `live`: one of the many small changes of one gesture (the
+/// factor slider, a handle drag); a live command pushed right after another live one merges
+/// into it, so the gesture is one undo step (undo goes back to before its first change).
 class SetSetupCommand : public DocumentCommand {
  public:
   SetSetupCommand(WorkbenchDocument* document, nlohmann::json setup,
-                  const QString& text = QString());
+                  const QString& text = QString(), bool live = false);
   void redo() override;
   void undo() override;
+  int id() const override;
+  bool mergeWith(const QUndoCommand* other) override;
 
  private:
   nlohmann::json before_, after_;
+  bool live_ = false;
 };
 
 /// Replaces the vertex selection (ids out of range throw formwork::Error).

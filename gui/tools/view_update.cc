@@ -6,15 +6,12 @@
 #include <vtkPolyDataMapper.h>
 #include <vtkRenderWindow.h>
 
-#include "mesh_to_vtk.h"
 #include "mesh_view.h"
 
 namespace formwork_gui {
 
 void ShowPositions(MeshView& view, const formwork::Mesh& mesh) {
-  auto* mapper = vtkPolyDataMapper::SafeDownCast(view.actor()->GetMapper());
-  if (mapper == nullptr) return;
-  mapper->SetInputData(MeshToPolyData(mesh));
+  view.UpdatePositions(mesh);
   RenderView(view);
 }
 

@@ -12,9 +12,10 @@ namespace formwork_gui {
 
 class MeshView;
 
-/// Replaces the geometry of the view's mesh actor with `mesh` (same connectivity as shown, new
-/// positions and normals), keeping the camera, and renders. Arrays added to the previous
-/// vtkPolyData (colour maps) are not carried over: their owners re-add them.
+/// Moves the view's mesh to the positions of `mesh` (same connectivity as shown; new positions
+/// and normals, MeshView::UpdatePositions), keeping the camera, the maps' arrays and the
+/// photo's texture coordinates, and renders. The view keeps rendering its own vtkPolyData, so
+/// the main window's maps (MeshView::ShowScalars) and the tools draw on the same geometry.
 void ShowPositions(MeshView& view, const formwork::Mesh& mesh);
 
 /// The vtkPolyData the view's mesh actor renders (nullptr before a mesh is shown).

@@ -106,7 +106,7 @@ set_tests_properties(gui.parameter_form PROPERTIES
 if(TARGET formwork_python_embed)
   set(_console_png ${CMAKE_CURRENT_BINARY_DIR}/python_console.png)
   add_executable(gui_python_console_test python_console_test.cc python_console_host_test.cc
-                                         python_console_echo_test.cc gui_test_main.cc)
+                                         python_console_echo_test.cc strip_design.cc gui_test_main.cc)
   target_link_libraries(gui_python_console_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
   target_compile_definitions(gui_python_console_test PRIVATE FORMWORK_GUI_CONSOLE_PNG="${_console_png}")
   set_target_properties(gui_python_console_test PROPERTIES
@@ -172,7 +172,7 @@ set_tests_properties(gui.image.check.image_central.png PROPERTIES FIXTURES_REQUI
 set(_paneling_shots ${CMAKE_CURRENT_BINARY_DIR}/paneling_shots)
 file(MAKE_DIRECTORY ${_paneling_shots})
 set(_paneling_pngs paneling_types.png paneling_kink.png paneling_painted.png paneling_visibility.png)
-add_executable(gui_paneling_test gui_paneling_test.cc gui_test_main.cc)
+add_executable(gui_paneling_test gui_paneling_test.cc strip_design.cc gui_test_main.cc)
 target_link_libraries(gui_paneling_test PRIVATE formwork_gui_core Qt5::Test GTest::gtest)
 target_compile_definitions(gui_paneling_test PRIVATE FORMWORK_GUI_PANELING_SHOT_DIR="${_paneling_shots}")
 set_target_properties(gui_paneling_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)

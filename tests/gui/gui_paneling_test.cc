@@ -38,6 +38,7 @@
 #include "formwork/session.h"
 #include "formwork/session_solve.h"
 #include "main_window.h"
+#include "strip_design.h"
 #include "mesh_view.h"
 #include "paint_brush.h"
 #include "paneling_dock.h"
@@ -60,44 +61,6 @@ constexpr int kRunTimeoutMs = 120000;
 
 std::string ShotPath(const std::string& name) { return std::string(FORMWORK_GUI_PANELING_SHOT_DIR) + "/" + name; }
 
-// The strip as reference OBJ (the layout grid refined 4 x 4, so every layout vertex is a
-// reference vertex), layout OBJ and design JSON in `folder`; returns the design's path.
-std::string WriteStripDesign(const QString& folder) {
-  const double width = 8.0, height = 4.0;
-  const int nu = 4, nv = 2, refine = 4;
-  auto surface = [&](double u, double v) {
-    const double x = (u - 0.5) * width, y = (v - 0.5) * height;
-    return std::make_tuple(x, y, x > 0 ? 0.08 * x * x : 0.0);
-  };
-  auto write_grid = [&](const std::string& path, int cu, int cv, bool triangles) {
-    std::ofstream out(path);
-    out.precision(17);
-    for (int j = 0; j <= cv; ++j) {
-      for (int i = 0; i <= cu; ++i) {
-        const auto [x, y, z] = surface(static_cast<double>(i) / cu, static_cast<double>(j) / cv);
-        out << "v " << x << ' ' << y << ' ' << z << '\n';
-      }
-    }
-    for (int j = 0; j < cv; ++j) {
-      for (int i = 0; i < cu; ++i) {
-        const int a = j * (cu + 1) + i + 1, b = a + 1, c = a + cu + 2, d = a + cu + 1;
-        if (triangles) {
-          out << "f " << a << ' ' << b << ' ' << c << "\nf " << a << ' ' << c << ' ' << d << '\n';
-        } else {
-          out << "f " << a << ' ' << b << ' ' << c << ' ' << d << '\n';
-        }
-      }
-    }
-  };
-  const std::string dir = folder.toStdString();
-  write_grid(dir + "/strip_reference.obj", nu * refine, nv * refine, true);
-  write_grid(dir + "/strip_layout.obj", nu, nv, false);
-  const std::string design = dir + "/strip.json";
-  std::ofstream(design) << R"({"reference": "strip_reference.obj", "layout": "strip_layout.obj",
-    "panel_types": ["panel.plane", "panel.cylinder", "panel.paraboloid"], "iterations": 2})";
-  return design;
-}
-
 struct Bench {
   QTemporaryDir folder;
   MainWindow window{nullptr, /*use_settings=*/false};
@@ -107,7 +70,7 @@ struct Bench {
   Bench() {
     window.ResizeViewTo(kShotSize, /*fixed=*/true);
     window.show();
-    design = WriteStripDesign(folder.path());
+    design = testing::WriteStripDesign(folder.path());
     panel = window.findChild<PanelingPanel*>();
   }
   WorkbenchDocument& document() { return *window.document(); }
@@ -160,9 +123,8 @@ TEST(PanelingView, RunShowsPanelTypesMoldsSamplesAndUndoRemovesIt) {
   ListenToEchoedCommands(&listener, [&echoed](const QString& line) { echoed << line; });
   ASSERT_TRUE(bench.RunAndWait());
   StopListeningToEchoedCommands(&listener);
-  // The console's equivalent of the run (no painted thresholds: formwork.panel on the file).
-  EXPECT_TRUE(echoed.contains(QStringLiteral("formwork.panel(\"%1\", mode=\"full\", threads=2)")
-                                  .arg(QString::fromStdString(bench.design))))
+  // The console's equivalent of the run: formwork.gui.solve on the session, as Run does it.
+  EXPECT_TRUE(echoed.contains(QStringLiteral("formwork.gui.solve(mode=\"full\", threads=2)")))
       << echoed.join('|').toStdString();
   ASSERT_TRUE(bench.document().session().result.has_value());
   const nlohmann::json report = bench.report();

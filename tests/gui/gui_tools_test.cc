@@ -219,6 +219,10 @@ TEST(ConstraintTools, CurveDrawnByClicksWithLengthFactorHalfIsSolved) {
   ASSERT_TRUE(dock.constraints().at(0).achieved.has_value());
   EXPECT_EQ(table.item(0, ConstraintDock::kAchieved)->text(), QString::number(result.constraints[0].achieved, 'g', 6));
   EXPECT_EQ(table.item(0, ConstraintDock::kTarget)->text(), QString::number(result.constraints[0].target, 'g', 6));
+  // Nothing is fixed, and the preservation energies do not change under rigid motions, so the
+  // 50 steps also move the whole bunny (measured: its bounding box ends near x 6.1..7.0, y
+  // 23.6..24.6, z -18.7..-17.9, out of the input's view); R (Reset view) looks at it again.
+  view.ResetView();
   SaveAndCheck(view, "tools_curve_solved.png");
 
   // The setup saved in a session is the one solved: the engine reads it back as the same path.

@@ -12,6 +12,7 @@ Only importable inside formwork-gui (its console imports it already)::
 Everywhere else ``import formwork.gui`` raises ImportError; ``import formwork`` itself never
 needs the GUI.
 """
+import json
 import os
 import tempfile
 
@@ -25,7 +26,8 @@ except ImportError:
 import formwork as _formwork
 
 __all__ = ["has_mesh", "mesh", "set_mesh", "refresh", "screenshot", "session", "session_file",
-           "source_file", "open", "save", "show_map", "undo", "redo", "set_field_values"]
+           "source_file", "open", "save", "show_map", "undo", "redo", "set_field_values", "setup",
+           "set_setup", "add_constraint", "solve"]
 
 
 def has_mesh():
@@ -86,11 +88,47 @@ def redo():
     _host.redo()
 
 
-def set_field_values(name, values):
+def set_field_values(name, values, blank=1.0):
     """One undoable edit of the per-vertex field ``name`` (e.g. "adaptive_weights", what the
-    brush paints): ``values`` maps vertex ids to new values; other vertices keep theirs (1 if
-    the field did not exist yet). This is the line a brush stroke echoes."""
-    _host.set_field_values(name, {int(v): float(x) for v, x in dict(values).items()})
+    weight brush paints, "salience", "kink_threshold_deg"): ``values`` maps vertex ids to new
+    values; other vertices keep theirs (``blank`` if the field did not exist yet: 1 for the
+    weights, the design's kink threshold for "kink_threshold_deg"). This is the line a brush
+    stroke echoes."""
+    _host.set_field_values(name, {int(v): float(x) for v, x in dict(values).items()}, float(blank))
+
+
+def setup():
+    """A copy of the open document's setup as a dict: for a mesh session the constraints
+    document of docs/constraints.md (what the Constraints dock lists), for an image session
+    the image constraints of docs/image_deformation.md, for a paneling session its "mode"."""
+    return json.loads(_host.setup_json())
+
+
+def set_setup(setup):
+    """Replaces the open document's setup by the dict ``setup`` as one undoable edit (the
+    Constraints dock and the image mode then show it). It is checked as a solve would read it:
+    a bad entry raises formwork.Error naming it. This is the line the docks' edits echo."""
+    _host.set_setup_json(json.dumps(setup))
+
+
+def add_constraint(constraint):
+    """Appends ``constraint`` (a dict, one entry of the setup's "constraints") as one
+    undoable edit: ``set_setup`` of the setup with it added."""
+    current = setup()
+    current.setdefault("constraints", []).append(constraint)
+    set_setup(current)
+
+
+def solve(from_last_result=False, mode=None, threads=None):
+    """Solves the open document as its dock's button does and stores the result as one
+    undoable edit; returns when it is done (the window waits meanwhile). Mesh sessions: the
+    Constraints dock's Solve, the setup with the painted "adaptive_weights", starting from the
+    input (``from_last_result=True``: from the last result, as the factor slider's and the
+    handle's live re-solves do). Image sessions: the image mode's Deform. Paneling sessions:
+    the Paneling dock's Run on the design with the session's "kink_threshold_deg" field, in
+    ``mode`` ("full", "single-discrete", "greedy"; None: the setup's, else "full") on
+    ``threads`` threads (None: 2). Raises formwork.Error with the engine's message."""
+    _host.solve(bool(from_last_result), "" if mode is None else str(mode), 0 if threads is None else int(threads))
 
 
 def session_file():
