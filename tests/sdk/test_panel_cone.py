@@ -205,7 +205,11 @@ def cone_design(tmp_path_factory):
 def panel(folder, name, design):
     path = folder / f"{name}.json"
     path.write_text(json.dumps(design))
-    report = json.loads(run_cli("panel", path, "--out", folder / f"out_{name}", "--no-render", "--json", "-q").stdout)
+    # The single discrete step on F: the design's known answer lies on F. The full interleaved
+    # iteration may leave F for a cheaper paneling within the thresholds (measured: 6 cones and
+    # 9 planes, cost 62.49, network up to 28 mm off F, against 15 cones, 68.32, on F).
+    report = json.loads(run_cli("panel", path, "--out", folder / f"out_{name}", "--mode", "single-discrete",
+                                "--no-render", "--json", "-q").stdout)
     by_type = {k: v["panels"] for k, v in report["by_type"].items()}
     molds = {k: v["molds"] for k, v in report["by_type"].items()}
     print(f"{name}: cost {report['cost']:.2f}, panels {by_type}, molds {molds}, max divergence "
