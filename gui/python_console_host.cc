@@ -197,6 +197,7 @@ void MainWindowScriptHost::Solve(const SolveRequest& request) {
       const formwork::DeformationSetup setup =
           MeshSolveSetup(session.setup, input, weights, from_result ? &session.result->positions : nullptr);
       const formwork::DeformationResult result = formwork::Deform(input, setup, registry);
+      if (!result.positions.allFinite()) throw formwork::Error(kWhere, "the deformation gave non-finite positions");
       document->Push(new SetResultCommand(document, MeshSolveResult(result), "Solve from the console"));
       break;
     }
@@ -207,6 +208,7 @@ void MainWindowScriptHost::Solve(const SolveRequest& request) {
       options.num_threads = 2;
       const formwork::ImageDeformationSetup setup = formwork::ImageSessionSetup(session, photo, options);
       const formwork::ImageDeformationResult result = formwork::DeformImage(photo, setup, registry);
+      if (!result.deformed.allFinite()) throw formwork::Error(kWhere, "the image deformation gave non-finite positions");
       document->Push(new SetResultCommand(document, ImageSolveResult(document->source_mesh(), result),
                                           "Deform photo from the console"));
       break;
