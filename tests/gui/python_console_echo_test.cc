@@ -6,6 +6,7 @@
 // turns it off. Part of gui_python_console_test (one embedded interpreter per process).
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <optional>
@@ -317,6 +318,20 @@ TEST_F(ActionEchoTest, ConstraintDockEditsAndSolvesEchoLinesThatRedoThem) {
   ASSERT_EQ(lines.size(), 2) << lines.join("\n").toStdString();
   EXPECT_TRUE(lines[0].contains("\"factor\": 0.7")) << lines[0].toStdString();
   EXPECT_EQ(lines[1], "formwork.gui.solve(from_last_result=True)");
+  // The comparison can tell solves apart: the same setup solved from the input (Solve's line
+  // instead of the live one) ends elsewhere after these few iterations.
+  {
+    const formwork::Positions live = document->session().result->positions;
+    document->undo_stack()->undo();
+    console_->RunLine("formwork.gui.solve()");
+    ASSERT_TRUE(document->session().result.has_value());
+    const double apart = (document->session().result->positions - live).cwiseAbs().maxCoeff();
+    std::printf("factor 0.7 solved from the input instead of the last result: positions differ by up to %.3g\n", apart);
+    EXPECT_GT(apart, 1e-6);
+    document->undo_stack()->undo();
+    console_->RunLine("formwork.gui.solve(from_last_result=True)");  // the live result again
+    EXPECT_EQ(document->session().result->positions, live);
+  }
 
   // A handle made from a selection and dragged: a live solve from the last result on release.
   ExpectEchoRedoes(
