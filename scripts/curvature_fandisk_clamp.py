@@ -9,7 +9,8 @@ and the bending budget: the integrated kappa2 (sum of barycentric area x kappa2)
 concave vertices before and after, and the area a fillet at kappa2 = -5 would need to carry it.
 
 Usage: curvature_fandisk_clamp.py PYTHON_DIR [--mesh FANDISK] [--tol EPS_F] [--iters N]
-       [--reinit N] [--conformal K] [--curvature K] [--position K]
+       [--reinit N] [--conformal K] [--curvature K] [--position K] [--scale S]
+--scale multiplies the positions by S first: the bound -5 is in the model's length units.
 """
 import argparse
 import json
@@ -37,12 +38,15 @@ def main():
     parser.add_argument("--conformal", type=float)
     parser.add_argument("--curvature", type=float)
     parser.add_argument("--position", type=float)
+    parser.add_argument("--scale", type=float, default=1.0)
     args = parser.parse_args()
     sys.path.insert(0, args.python_dir)
     import numpy as np
     import formwork as fw
 
     mesh = fw.read_mesh(args.mesh)
+    if args.scale != 1.0:
+        mesh = fw.Mesh(np.asarray(mesh.vertices) * args.scale, np.asarray(mesh.faces))
     doc = {"filters": [{"type": "clamp", "min": -5.0}], "solver": {}, "weights": {}}
     for key, section, name in (("tol", "solver", "function_tolerance"), ("iters", "solver", "max_iterations"),
                                ("reinit", "solver", "reinitializations"), ("conformal", "weights", "conformal"),
