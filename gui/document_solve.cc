@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "document_solve.h"
 
+#include "formwork/session_solve.h"
 #include "image_result.h"
 
 namespace formwork_gui {
@@ -28,6 +29,10 @@ formwork::SessionResult ImageSolveResult(const formwork::Mesh& shown, const form
                                            result.mesh.mesh.faces());
   stored.report = result.ToJson();
   return stored;
+}
+
+ImageSolveRecord ImageSolveRecordOf(const nlohmann::json& setup, const formwork::ImageDeformationResult& result) {
+  return ImageSolveRecord{setup, formwork::ImageSessionResult(result)};
 }
 
 }  // namespace formwork_gui

@@ -13,6 +13,7 @@
 #include "formwork/image_deformation.h"
 #include "formwork/mesh.h"
 #include "formwork/session.h"
+#include "workbench_document.h"
 
 namespace formwork_gui {
 
@@ -31,5 +32,9 @@ formwork::SessionResult MeshSolveResult(const formwork::DeformationResult& resul
 /// the vertices of `shown` (the document's mesh, MapThroughDeformation of image_result.h) and
 /// the report (ToJson).
 formwork::SessionResult ImageSolveResult(const formwork::Mesh& shown, const formwork::ImageDeformationResult& result);
+
+/// The same solve in the engine's session form (formwork::ImageSessionResult), with `setup`,
+/// the setup it ran with: what the document saves (WorkbenchDocument::image_solve).
+ImageSolveRecord ImageSolveRecordOf(const nlohmann::json& setup, const formwork::ImageDeformationResult& result);
 
 }  // namespace formwork_gui

@@ -513,6 +513,7 @@ void ImageModeDock::Deform() {
   }
   auto cancel = std::make_shared<std::atomic<bool>>(false);
   cancel_ = cancel;
+  deform_setup_ = session.setup;
   Q_EMIT deformStarted(max_iterations);
   const formwork::PluginRegistry* registry = &registry_;
   worker_ = std::thread([this, session, photo, where, cancel, registry] {
@@ -566,7 +567,8 @@ void ImageModeDock::OnWorkerDone(std::shared_ptr<const formwork::ImageDeformatio
     formwork::SessionResult stored = ImageSolveResult(document_.source_mesh(), *result);
     last_result_ = result;
     last_positions_ = stored.positions;
-    document_.Push(new SetResultCommand(&document_, std::move(stored), tr("Deform photo")));
+    document_.Push(new SetResultCommand(&document_, std::move(stored), tr("Deform photo"),
+                                        ImageSolveRecordOf(deform_setup_, *result)));
     EchoCommand(QStringLiteral("formwork.gui.solve()"));
   } catch (const std::exception& e) {
     status_->setText(QString::fromStdString(e.what()));
@@ -603,8 +605,8 @@ void ImageModeDock::ExportImage(const QString& path) {
     formwork::WriteImage(warp.image, target);
     return;
   }
-  // A result without its solve's triangulation (saved by the workbench, or set by a script):
-  // rendered on the document's mesh.
+  // A result without its solve's triangulation (set by a script, or saved after the setup
+  // changed): rendered on the document's mesh.
   const formwork::ImageWarp warp = formwork::WarpImage(photo_, document_.source_mesh().positions(), result->positions,
                                                        document_.source_mesh().faces(), setup.output);
   formwork::WriteImage(warp.image, target);

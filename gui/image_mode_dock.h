@@ -155,6 +155,8 @@ class ImageModeDock : public QWidget {
   // The deformation running off the GUI thread, and the last one that finished.
   std::thread worker_;
   std::shared_ptr<std::atomic<bool>> cancel_;
+  // The setup the running (or last) deformation started from: its result is saved with it.
+  nlohmann::json deform_setup_;
   std::shared_ptr<const formwork::ImageDeformationResult> last_result_;
   formwork::Positions last_positions_;
   // A reopened session solved elsewhere (WorkbenchDocument::opened_image_solve_positions): the

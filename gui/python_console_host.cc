@@ -210,7 +210,7 @@ void MainWindowScriptHost::Solve(const SolveRequest& request) {
       const formwork::ImageDeformationResult result = formwork::DeformImage(photo, setup, registry);
       if (!result.deformed.allFinite()) throw formwork::Error(kWhere, "the image deformation gave non-finite positions");
       document->Push(new SetResultCommand(document, ImageSolveResult(document->source_mesh(), result),
-                                          "Deform photo from the console"));
+                                          "Deform photo from the console", ImageSolveRecordOf(session.setup, result)));
       break;
     }
     case formwork::SessionKind::kPaneling: {

@@ -45,6 +45,10 @@ void WorkbenchDocument::Reset(formwork::Session session, formwork::Mesh source_m
   source_mesh_ = std::move(source_mesh);
   session_path_ = session_path;
   opened_image_solve_positions_ = std::move(image_solve_positions);
+  image_solve_.reset();
+  if (opened_image_solve_positions_.rows() > 0 && session_.result) {
+    image_solve_ = ImageSolveRecord{session_.setup, {opened_image_solve_positions_, session_.result->report}};
+  }
   selected_vertices_.clear();
   UpdateShownMesh();
   undo_stack_->clear();
@@ -60,7 +64,16 @@ void WorkbenchDocument::Open(const QString& path) {
 }
 
 void WorkbenchDocument::SaveAs(const QString& path) {
-  formwork::WriteSession(session_, path.toStdString());
+  if (session_.kind == formwork::SessionKind::kImage && session_.result && image_solve_ &&
+      image_solve_->setup == session_.setup) {
+    // The engine's form, which `formwork` and scripts read and render on the rebuilt
+    // triangulation; the document keeps its carried-over copy for the shown mesh.
+    formwork::Session saved = session_;
+    saved.result = image_solve_->result;
+    formwork::WriteSession(saved, path.toStdString());
+  } else {
+    formwork::WriteSession(session_, path.toStdString());
+  }
   session_path_ = path;
   undo_stack_->setClean();
   Q_EMIT pathChanged(session_path_);
@@ -128,9 +141,11 @@ void WorkbenchDocument::CheckResult(const formwork::SessionResult& result) const
   }
 }
 
-void WorkbenchDocument::ApplyResult(const std::optional<formwork::SessionResult>& result) {
+void WorkbenchDocument::ApplyResult(const std::optional<formwork::SessionResult>& result,
+                                    const std::optional<ImageSolveRecord>& image_solve) {
   if (result) CheckResult(*result);
   session_.result = result;
+  image_solve_ = result ? image_solve : std::nullopt;
   UpdateShownMesh();
   Q_EMIT resultChanged();
   Q_EMIT meshChanged();
@@ -204,14 +219,16 @@ void SetSelectionCommand::undo() { document()->ApplySelection(before_); }
 
 SetResultCommand::SetResultCommand(WorkbenchDocument* document,
                                    std::optional<formwork::SessionResult> result,
-                                   const QString& text)
+                                   const QString& text, std::optional<ImageSolveRecord> image_solve)
     : DocumentCommand(document, text.isEmpty() ? QObject::tr("Solve") : text),
       before_(document->session().result),
-      after_(std::move(result)) {
+      after_(std::move(result)),
+      image_solve_before_(document->image_solve()),
+      image_solve_after_(std::move(image_solve)) {
   if (after_) document->CheckResult(*after_);
 }
 
-void SetResultCommand::redo() { document()->ApplyResult(after_); }
-void SetResultCommand::undo() { document()->ApplyResult(before_); }
+void SetResultCommand::redo() { document()->ApplyResult(after_, image_solve_after_); }
+void SetResultCommand::undo() { document()->ApplyResult(before_, image_solve_before_); }
 
 }  // namespace formwork_gui

@@ -42,6 +42,18 @@ namespace formwork_gui {
 /// A field as a command stores it: std::nullopt = the field does not exist.
 using FieldValue = std::optional<formwork::SessionField>;
 
+/// An image session's result in the form the engine's session format holds it
+/// (formwork::ImageSessionResult: the deformed vertices of the solve's own triangulation, which
+/// formwork::ImageSolveMesh rebuilds from `setup`), next to the document's result, which is the
+/// same map carried over to the shown mesh. It is what SaveAs writes while the document's setup
+/// is still `setup`, so a saved session exports and re-solves as a script-solved one does.
+struct ImageSolveRecord {
+  /// The setup the solve ran with (its curves make the triangulation).
+  nlohmann::json setup;
+  /// positions `#V_solve x 3`, and the report.
+  formwork::SessionResult result;
+};
+
 class WorkbenchDocument : public QObject {
   Q_OBJECT
 
@@ -54,7 +66,7 @@ class WorkbenchDocument : public QObject {
   /// session made from a plain input file). Clears the selection and the undo stack (clean).
   /// Throws formwork::Error naming the session when its fields or result do not fit the mesh.
   /// `image_solve_positions`: WorkbenchFile::image_solve_positions of the file opened (empty
-  /// for anything else).
+  /// for anything else); they become image_solve() with the session's setup and report.
   void Reset(formwork::Session session, formwork::Mesh source_mesh, const QString& session_path,
              formwork::Positions image_solve_positions = {});
 
@@ -64,7 +76,8 @@ class WorkbenchDocument : public QObject {
   void Open(const QString& path);
 
   /// Writes the session to `path` with formwork::WriteSession (atomic; refuses the source),
-  /// then makes `path` the document's session file and marks the undo stack clean. Throws
+  /// an image session's result as image_solve() holds it when that solve's setup is the
+  /// current one (else as session().result, on the shown mesh), then makes `path` the document's session file and marks the undo stack clean. Throws
   /// formwork::Error naming `path`; the document is unchanged then.
   void SaveAs(const QString& path);
 
@@ -80,6 +93,10 @@ class WorkbenchDocument : public QObject {
   /// session().result holds them carried over to mesh()). Empty for every other document. It
   /// describes the file as opened, not an edit: undo and redo leave it alone.
   const formwork::Positions& opened_image_solve_positions() const { return opened_image_solve_positions_; }
+  /// The solve behind an image session's current result (this document's Deform, a console
+  /// solve, or the file as opened), or nullopt when the result has none (no result, a result
+  /// set by a script, any other kind of session). Changes with the result, undo included.
+  const std::optional<ImageSolveRecord>& image_solve() const { return image_solve_; }
   /// The session file ("" until saved or when opened from a plain input file).
   const QString& session_path() const { return session_path_; }
   /// The file the user opened: the session file if any, else the source.
@@ -109,7 +126,9 @@ class WorkbenchDocument : public QObject {
   void ApplySetup(const nlohmann::json& setup);
   void ApplySelection(std::vector<int> vertices);
   /// Sets or clears the result; a mesh result's positions must be `#V x 3` (checked).
-  void ApplyResult(const std::optional<formwork::SessionResult>& result);
+  /// `image_solve`: the solve behind it (image sessions), or nullopt.
+  void ApplyResult(const std::optional<formwork::SessionResult>& result,
+                   const std::optional<ImageSolveRecord>& image_solve = std::nullopt);
   /// Live feedback during a drag: same as ApplyField, documented separately so a reader sees
   /// that the caller owes one SetFieldCommand at the end.
   void PreviewField(const std::string& name, const FieldValue& value) { ApplyField(name, value); }
@@ -136,6 +155,7 @@ class WorkbenchDocument : public QObject {
   formwork::Mesh shown_mesh_;
   QString session_path_;
   formwork::Positions opened_image_solve_positions_;
+  std::optional<ImageSolveRecord> image_solve_;
   std::vector<int> selected_vertices_;
   QUndoStack* undo_stack_;
 };
@@ -201,16 +221,18 @@ class SetSelectionCommand : public DocumentCommand {
   std::vector<int> before_, after_;
 };
 
-/// Sets (a solve) or clears the result.
+/// Sets (a solve) or clears the result; `image_solve` is the image solve behind it
+/// (WorkbenchDocument::image_solve), if any. Undo restores both.
 class SetResultCommand : public DocumentCommand {
  public:
   SetResultCommand(WorkbenchDocument* document, std::optional<formwork::SessionResult> result,
-                   const QString& text = QString());
+                   const QString& text = QString(), std::optional<ImageSolveRecord> image_solve = std::nullopt);
   void redo() override;
   void undo() override;
 
  private:
   std::optional<formwork::SessionResult> before_, after_;
+  std::optional<ImageSolveRecord> image_solve_before_, image_solve_after_;
 };
 
 }  // namespace formwork_gui

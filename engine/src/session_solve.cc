@@ -88,11 +88,7 @@ Eigen::MatrixXf RasterizeVertexField(const Mesh& mesh, const Eigen::VectorXd& va
 SessionResult SolveImage(const Session& session, const PluginRegistry& registry, const SessionSolveOptions& options) {
   const Image photo = ReadImage(session.source);
   const ImageDeformationSetup setup = ImageSessionSetup(session, photo, options);
-  const ImageDeformationResult deformed = DeformImage(photo, setup, registry);
-  SessionResult result;
-  result.positions = deformed.deformed;
-  result.report = deformed.ToJson();
-  return result;
+  return ImageSessionResult(DeformImage(photo, setup, registry));
 }
 
 SessionResult SolvePaneling(const Session& session, const PluginRegistry& registry,
@@ -168,6 +164,13 @@ const SessionResult& SolveSession(Session& session, const PluginRegistry& regist
   }
   session.result = std::move(result);
   return *session.result;
+}
+
+SessionResult ImageSessionResult(const ImageDeformationResult& deformed) {
+  SessionResult result;
+  result.positions = deformed.deformed;
+  result.report = deformed.ToJson();
+  return result;
 }
 
 Mesh SessionResultMesh(const Session& session, const Mesh& source, const std::string& where) {

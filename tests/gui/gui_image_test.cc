@@ -384,7 +384,8 @@ TEST(ImageMode, DeformStraightensTheLineKeepsThePinComparesAndExports) {
   EXPECT_THROW(dock.ExportImage(QString::fromStdString(bench.photo_path)), formwork::Error);
   EXPECT_EQ(formwork::ReadImage(bench.photo_path).pixels, TestPhoto().pixels);
 
-  // The session saves the setup and result; undo removes the result.
+  // The session saves the setup and the result in the engine's form, as SolveSession stores
+  // it: the solve's own vertices, on the triangulation the setup rebuilds.
   const QString session = bench.folder.filePath(QStringLiteral("photo.session.json"));
   ASSERT_TRUE(bench.window.SaveSessionAs(session));
   const formwork::Session saved = formwork::ReadSession(session.toStdString());
@@ -392,34 +393,59 @@ TEST(ImageMode, DeformStraightensTheLineKeepsThePinComparesAndExports) {
   // The setup as a constraints file, for running the same solve with `formwork image`.
   std::printf("setup: %s\n", saved.setup.dump().c_str());
   ASSERT_TRUE(saved.result.has_value());
+  EXPECT_EQ(saved.result->positions, result->deformed);
+  EXPECT_EQ(saved.result->report, result->ToJson());
+  const formwork::Image photo = formwork::ReadImage(bench.photo_path);
+  const formwork::ImageDeformationSetup saved_setup = formwork::ImageSessionSetup(saved, photo);
+  EXPECT_EQ(formwork::ImageSolveMesh(photo.width, photo.height, saved_setup).mesh.faces(), result->mesh.mesh.faces());
+  // The document keeps its own copy on the shown mesh.
+  EXPECT_EQ(bench.document().session().result->positions.rows(), mesh.num_vertices());
   bench.document().undo_stack()->undo();
   EXPECT_FALSE(bench.document().session().result.has_value());
+  EXPECT_FALSE(bench.document().image_solve().has_value());
   EXPECT_FALSE(bench.view().after_actor()->GetVisibility());
   EXPECT_THROW(dock.ExportImage(QString::fromStdString(out)), formwork::Error);
 
-  // The saved session reopens with its constraints and result, and exports again (rendered on
-  // the shown mesh now that the solve's own triangulation is gone): close to the engine's
-  // rendering on the solve's triangulation.
+  // The saved session reopens with its constraints and result and exports the engine's
+  // rendering of that session (what `formwork image PHOTO --constraints SETUP --out` writes),
+  // byte for byte, and the same as the export before saving.
   ASSERT_TRUE(bench.window.OpenFile(session));
   ASSERT_TRUE(dock.active());
   EXPECT_EQ(dock.list().count(), 2);
   EXPECT_EQ(dock.last_result(), nullptr);
   ASSERT_TRUE(bench.document().session().result.has_value());
   EXPECT_TRUE(bench.view().after_actor()->GetVisibility());
+  EXPECT_EQ(vtkPolyData::SafeDownCast(bench.view().after_actor()->GetMapper()->GetInput())->GetNumberOfPoints(),
+            result->mesh.mesh.num_vertices());
   const std::string again = bench.folder.filePath(QStringLiteral("again.png")).toStdString();
   dock.ExportImage(QString::fromStdString(again));
   const formwork::Image reopened = formwork::ReadImage(again);
-  ASSERT_EQ(reopened.width, kPhotoWidth);
-  ASSERT_EQ(reopened.height, kPhotoHeight);
-  ASSERT_EQ(reopened.channels, exported.channels);
-  double squared = 0;
-  for (size_t i = 0; i < exported.pixels.size(); ++i) {
-    const double d = double(exported.pixels[i]) - double(reopened.pixels[i]);
-    squared += d * d;
-  }
-  const double psnr = 10 * std::log10(255.0 * 255.0 / (squared / exported.pixels.size()));
-  std::printf("export after reopening against the engine's rendering: PSNR %.1f dB\n", psnr);
-  EXPECT_GT(psnr, 25.0);
+  const formwork::Image engine = formwork::DeformImage(photo, saved_setup, formwork::GlobalPluginRegistry()).warp.image;
+  ASSERT_EQ(reopened.width, engine.width);
+  ASSERT_EQ(reopened.height, engine.height);
+  ASSERT_EQ(reopened.channels, engine.channels);
+  size_t differing = 0;
+  for (size_t i = 0; i < engine.pixels.size(); ++i) differing += reopened.pixels[i] != engine.pixels[i];
+  std::printf("export after save and reopen against the engine's rendering of the session: %zu of %zu bytes differ\n",
+              differing, engine.pixels.size());
+  EXPECT_EQ(differing, 0u);
+  EXPECT_EQ(reopened.pixels, exported.pixels);
+  // The saved file is a script's session: solving it again there gives the stored result.
+  formwork::Session resolved = formwork::ReadSession(session.toStdString());
+  formwork::SolveSession(resolved, formwork::GlobalPluginRegistry());
+  EXPECT_EQ(resolved.result->positions, saved.result->positions);
+
+  // Saved again after the setup changed, the old solve's triangulation no longer fits: the
+  // result is saved on the shown mesh (and exported on it) instead.
+  nlohmann::json edited = bench.document().session().setup;
+  edited["constraints"].push_back(nlohmann::json::parse(R"({"type": "pin", "points": [[100, 100]]})"));
+  bench.document().Push(new SetSetupCommand(&bench.document(), edited, "pin"));
+  const QString resaved = bench.folder.filePath(QStringLiteral("edited.session.json"));
+  ASSERT_TRUE(bench.window.SaveSessionAs(resaved));
+  const formwork::Session edited_saved = formwork::ReadSession(resaved.toStdString());
+  ASSERT_TRUE(edited_saved.result.has_value());
+  EXPECT_EQ(edited_saved.result->positions, bench.document().session().result->positions);
+  EXPECT_EQ(edited_saved.result->positions.rows(), mesh.num_vertices());
 }
 
 // A session solved by a script (SolveSession: the result on the solve's own triangulation)

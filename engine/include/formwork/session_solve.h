@@ -69,6 +69,12 @@ Mesh ImageSessionMesh(int width, int height);
 ImageDeformationSetup ImageSessionSetup(const Session& session, const Image& photo,
                                         const SessionSolveOptions& options = {});
 
+/// What an image session stores of `deformed` (the result SolveSession keeps, and the form the
+/// workbench saves its own solves in): positions the deformed vertices of the solve's own
+/// triangulation (`deformed.mesh`, ImageSolveMesh of the setup, not ImageSessionMesh) and the
+/// report (ImageDeformationResult::ToJson).
+SessionResult ImageSessionResult(const ImageDeformationResult& deformed);
+
 /// The source mesh with the result's positions (mesh sessions with a result), else throws
 /// formwork::Error naming `where`.
 Mesh SessionResultMesh(const Session& session, const Mesh& source, const std::string& where);
