@@ -335,7 +335,8 @@ PrincipalCurvatures SelectPrincipalCurvatures(const Eigen::Matrix3d& tensor,
 
 Eigen::Vector2d PrincipalCurvatureDerivative(const PrincipalCurvatures& curvatures,
                                              const Eigen::Matrix3d& tensor_derivative,
-                                             UmbilicDerivative umbilic) {
+                                             UmbilicDerivative umbilic,
+                                             CylindricDerivative cylindric) {
   const Eigen::Matrix3d& d = tensor_derivative;
   const double d1 = curvatures.eigenvector1.dot(d * curvatures.eigenvector1);  // (A.4)
   const double d2 = curvatures.eigenvector2.dot(d * curvatures.eigenvector2);
@@ -343,6 +344,12 @@ Eigen::Vector2d PrincipalCurvatureDerivative(const PrincipalCurvatures& curvatur
     case CurvaturePoint::kGeneric:
       return {d1, d2};
     case CurvaturePoint::kCylindric: {
+      if (cylindric == CylindricDerivative::kRotatedVector) {
+        // The other curvature is the Rayleigh quotient of the basis vector that
+        // SelectPrincipalCurvatures rotated away from the normal hint; K is a multiple of the
+        // identity on the pair's plane, so the rotation adds nothing to first order.
+        return {d1, d2};
+      }
       // (A.5): d kappa_other = 2 dH - d kappa_distinct = trace(dK) - d kappa_distinct.
       const double trace = d.trace();
       return curvatures.distinct == 1 ? Eigen::Vector2d(d1, trace - d1)

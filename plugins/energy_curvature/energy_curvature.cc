@@ -31,8 +31,8 @@ constexpr const char* kId = "energy.curvature";
 // kappa_2) and, if `jacobian` is given, the 2 x 3 row-major block of each local vertex l at
 // jacobian + 6 l (null entries of `blocks` are skipped). False where r is not finite.
 bool CurvatureResidual(const CurvatureTensorValue& value, const Eigen::Vector2d& target, double scale,
-                       UmbilicDerivative umbilic, int num_vertices, double* residuals,
-                       double* const* blocks) {
+                       UmbilicDerivative umbilic, CylindricDerivative cylindric, int num_vertices,
+                       double* residuals, double* const* blocks) {
   const PrincipalCurvatures pc = SelectPrincipalCurvatures(value.tensor, value.normal);
   residuals[0] = scale * (pc.kappa1 - target[0]);
   residuals[1] = scale * (pc.kappa2 - target[1]);
@@ -44,7 +44,7 @@ bool CurvatureResidual(const CurvatureTensorValue& value, const Eigen::Vector2d&
     if (!blocks[l]) continue;  // a constant (fixed) vertex block
     double* jacobian = blocks[l];  // 2 x 3 row-major
     for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector2d d = PrincipalCurvatureDerivative(pc, value.derivatives[3 * l + c], umbilic);
+      const Eigen::Vector2d d = PrincipalCurvatureDerivative(pc, value.derivatives[3 * l + c], umbilic, cylindric);
       jacobian[c] = scale * d[0];
       jacobian[3 + c] = scale * d[1];
     }
@@ -78,6 +78,7 @@ class SharedCurvature final : public SharedQuantities {
     Eigen::Vector2d target;
     double scale = 1;
     UmbilicDerivative umbilic = UmbilicDerivative::kTangentAverage;
+    CylindricDerivative cylindric = CylindricDerivative::kTrace;
     int jacobian_offset = 0;  // into jacobians_: 6 doubles per local vertex
   };
 
@@ -87,12 +88,13 @@ class SharedCurvature final : public SharedQuantities {
 
   // Adds the term of one stencil; returns its index (the cost function's handle).
   int Add(const CurvatureStencil& stencil, const Eigen::Vector2d& target, double scale,
-          UmbilicDerivative umbilic) {
+          UmbilicDerivative umbilic, CylindricDerivative cylindric) {
     Term term;
     term.vertices = stencil.vertices;
     term.target = target;
     term.scale = scale;
     term.umbilic = umbilic;
+    term.cylindric = cylindric;
     auto global = [&](int local) { return stencil.vertices[static_cast<size_t>(local)]; };
     for (const CurvatureStencil::Face& f : stencil.faces) {
       const std::array<int, 3> key{global(f.i), global(f.j), global(f.k)};
@@ -157,7 +159,7 @@ class SharedCurvature final : public SharedQuantities {
       const int n = static_cast<int>(term.vertices.size());
       blocks.resize(static_cast<size_t>(n));
       for (int l = 0; l < n; ++l) blocks[static_cast<size_t>(l)] = jacobians_.data() + term.jacobian_offset + 6 * l;
-      ok_[static_cast<size_t>(t)] = CurvatureResidual(value, term.target, term.scale, term.umbilic, n,
+      ok_[static_cast<size_t>(t)] = CurvatureResidual(value, term.target, term.scale, term.umbilic, term.cylindric, n,
                                                       &residuals_[2 * static_cast<size_t>(t)],
                                                       jacobians ? blocks.data() : nullptr);
     }
@@ -377,9 +379,10 @@ thread_local std::vector<Eigen::Matrix3d> SharedCurvature::raw_;
 class CurvatureCost final : public ceres::CostFunction {
  public:
   CurvatureCost(CurvatureStencil stencil, const Eigen::Vector2d& target, double scale,
-                UmbilicDerivative umbilic, std::shared_ptr<const SharedCurvature> shared, int term)
+                UmbilicDerivative umbilic, CylindricDerivative cylindric,
+                std::shared_ptr<const SharedCurvature> shared, int term)
       : stencil_(std::move(stencil)), target_(target), scale_(scale), umbilic_(umbilic),
-        shared_(std::move(shared)), term_(term) {
+        cylindric_(cylindric), shared_(std::move(shared)), term_(term) {
     set_num_residuals(2);
     for (size_t i = 0; i < stencil_.vertices.size(); ++i) {
       mutable_parameter_block_sizes()->push_back(3);
@@ -399,7 +402,7 @@ class CurvatureCost final : public ceres::CostFunction {
     }
     CurvatureTensorValue value;
     EvaluateCurvatureTensor(stencil_, parameters, jacobians != nullptr, &value);
-    return CurvatureResidual(value, target_, scale_, umbilic_,
+    return CurvatureResidual(value, target_, scale_, umbilic_, cylindric_,
                              static_cast<int>(stencil_.vertices.size()), residuals, jacobians);
   }
 
@@ -408,14 +411,15 @@ class CurvatureCost final : public ceres::CostFunction {
   Eigen::Vector2d target_;
   double scale_;
   UmbilicDerivative umbilic_;
+  CylindricDerivative cylindric_;
   std::shared_ptr<const SharedCurvature> shared_;  // null without a cache
   int term_ = -1;
 };
 
 class CurvatureEnergy final : public EnergyBlock {
  public:
-  CurvatureEnergy(double weight, double scale, UmbilicDerivative umbilic)
-      : weight_(weight), scale_(scale), umbilic_(umbilic) {}
+  CurvatureEnergy(double weight, double scale, UmbilicDerivative umbilic, CylindricDerivative cylindric)
+      : weight_(weight), scale_(scale), umbilic_(umbilic), cylindric_(cylindric) {}
 
   int AddResiduals(const EnergyContext& context, ceres::Problem* problem) const override {
     if (!context.reference) throw Error(kId, "no reference mesh in the energy context");
@@ -469,9 +473,9 @@ class CurvatureEnergy final : public EnergyBlock {
       std::vector<double*> blocks;
       blocks.reserve(stencil.vertices.size());
       for (int g : stencil.vertices) blocks.push_back(context.positions + 3 * g);
-      const int term = shared ? shared->Add(stencil, target, std::sqrt(w), umbilic_) : -1;
+      const int term = shared ? shared->Add(stencil, target, std::sqrt(w), umbilic_, cylindric_) : -1;
       problem->AddResidualBlock(
-          new CurvatureCost(std::move(stencil), target, std::sqrt(w), umbilic_, shared, term),
+          new CurvatureCost(std::move(stencil), target, std::sqrt(w), umbilic_, cylindric_, shared, term),
           nullptr, blocks);
       ++added;
     }
@@ -486,6 +490,7 @@ class CurvatureEnergy final : public EnergyBlock {
   double weight_;
   double scale_;
   UmbilicDerivative umbilic_;
+  CylindricDerivative cylindric_;
 };
 
 void Register(PluginRegistrar& registrar) {
@@ -524,6 +529,16 @@ void Register(PluginRegistrar& registrar) {
                     "two tangent eigenvalue derivatives, \"mean_curvature\" uses dH (eq. A.6).";
   umbilic.choices = {"tangent_average", "mean_curvature"};
   descriptor.parameters.push_back(umbilic);
+  ParameterSpec cylindric;
+  cylindric.name = "cylindric_derivative";
+  cylindric.type = ParameterType::kString;
+  cylindric.default_value = std::string("trace");
+  cylindric.unit = "";
+  cylindric.tooltip = "Derivative of the vanishing curvature at cylindric points (A.1.2 case 2): "
+                      "\"trace\" is eq. A.5 (adds the normal eigenvalue's derivative), "
+                      "\"rotated_vector\" the derivative of the value actually computed.";
+  cylindric.choices = {"trace", "rotated_vector"};
+  descriptor.parameters.push_back(cylindric);
   descriptor.create = [](const ParameterValues& values) -> std::unique_ptr<EnergyBlock> {
     const std::string& mode = GetString(values, "umbilic_derivative");
     UmbilicDerivative umbilic;
@@ -535,8 +550,18 @@ void Register(PluginRegistrar& registrar) {
       throw Error(kId, "umbilic_derivative must be \"tangent_average\" or \"mean_curvature\", got \"" +
                            mode + "\"");
     }
+    const std::string& cylindric_mode = GetString(values, "cylindric_derivative");
+    CylindricDerivative cylindric;
+    if (cylindric_mode == "trace") {
+      cylindric = CylindricDerivative::kTrace;
+    } else if (cylindric_mode == "rotated_vector") {
+      cylindric = CylindricDerivative::kRotatedVector;
+    } else {
+      throw Error(kId, "cylindric_derivative must be \"trace\" or \"rotated_vector\", got \"" +
+                           cylindric_mode + "\"");
+    }
     return std::make_unique<CurvatureEnergy>(GetDouble(values, "weight"),
-                                             GetDouble(values, "scale"), umbilic);
+                                             GetDouble(values, "scale"), umbilic, cylindric);
   };
   registrar.AddEnergyBlock(std::move(descriptor));
 }

@@ -393,19 +393,26 @@ TEST(CurvatureTensor, DerivativeCasesFollowThePointType) {
   EXPECT_TRUE(PrincipalCurvatureDerivative(generic, d).isApprox(Eigen::Vector2d(0.3, -0.5)));
   // The swap: kappa1's direction is kappa2's eigenvector.
   EXPECT_NEAR(std::abs(generic.direction1.y()), 1.0, 1e-15);
-  // Cylindric: kappa1 = 2 distinct, kappa2 = 0 = normal eigenvalue: d kappa2 = trace - d kappa1.
+  // Cylindric: kappa1 = 2 distinct, kappa2 = 0 = normal eigenvalue: d kappa2 = trace - d kappa1
+  // (A.5), or A.4 on the rotated vector (y here), without the normal's 0.7.
   const PrincipalCurvatures cylindric =
       SelectPrincipalCurvatures(Eigen::Vector3d(2, 0, 0).asDiagonal().toDenseMatrix(), normal);
   ASSERT_EQ(cylindric.point, CurvaturePoint::kCylindric);
   EXPECT_EQ(cylindric.distinct, 1);
   EXPECT_NEAR(std::abs(cylindric.normal.z()), 1.0, 1e-15) << "basis rotated to the normal";
   EXPECT_TRUE(PrincipalCurvatureDerivative(cylindric, d).isApprox(Eigen::Vector2d(0.3, 0.2)));
+  EXPECT_TRUE(PrincipalCurvatureDerivative(cylindric, d, UmbilicDerivative::kTangentAverage,
+                                           CylindricDerivative::kRotatedVector)
+                  .isApprox(Eigen::Vector2d(0.3, -0.5)));
   // Concave cylinder: the distinct curvature is kappa2.
   const PrincipalCurvatures concave =
       SelectPrincipalCurvatures(Eigen::Vector3d(0, -2, 0).asDiagonal().toDenseMatrix(), normal);
   ASSERT_EQ(concave.point, CurvaturePoint::kCylindric);
   EXPECT_EQ(concave.distinct, 2);
   EXPECT_TRUE(PrincipalCurvatureDerivative(concave, d).isApprox(Eigen::Vector2d(1.0, -0.5)));
+  EXPECT_TRUE(PrincipalCurvatureDerivative(concave, d, UmbilicDerivative::kTangentAverage,
+                                           CylindricDerivative::kRotatedVector)
+                  .isApprox(Eigen::Vector2d(0.3, -0.5)));
   // Umbilic: the tangent average (0.3 - 0.5) / 2, or dH = trace / 2 of eq. (A.6).
   const PrincipalCurvatures umbilic =
       SelectPrincipalCurvatures(Eigen::Vector3d(2, 2, 0.01).asDiagonal().toDenseMatrix(), normal);

@@ -199,7 +199,7 @@ TEST(EnergyCurvature, DescriptorDeclaresParameters) {
   EXPECT_FALSE(descriptor.label.empty());
   EXPECT_NE(descriptor.description.find("3.12"), std::string::npos);
   EXPECT_NE(descriptor.description.find("3.13"), std::string::npos);
-  ASSERT_EQ(descriptor.parameters.size(), 3u);
+  ASSERT_EQ(descriptor.parameters.size(), 4u);
   EXPECT_EQ(descriptor.parameters[0].name, "weight");
   EXPECT_EQ(std::get<double>(descriptor.parameters[0].default_value), 1.0);
   EXPECT_EQ(*descriptor.parameters[0].minimum, 0.0);
@@ -208,11 +208,15 @@ TEST(EnergyCurvature, DescriptorDeclaresParameters) {
   EXPECT_EQ(*descriptor.parameters[1].minimum, 0.0);
   EXPECT_EQ(descriptor.parameters[2].name, "umbilic_derivative");
   EXPECT_EQ(std::get<std::string>(descriptor.parameters[2].default_value), "tangent_average");
+  EXPECT_EQ(descriptor.parameters[3].name, "cylindric_derivative");
+  EXPECT_EQ(std::get<std::string>(descriptor.parameters[3].default_value), "trace");
   for (const ParameterSpec& spec : descriptor.parameters) EXPECT_FALSE(spec.tooltip.empty());
   EXPECT_THROW(ResolveParameters(descriptor.id, descriptor.parameters, {{"weight", -1.0}}), Error);
   EXPECT_THROW(ResolveParameters(descriptor.id, descriptor.parameters, {{"scale", -0.5}}), Error);
   EXPECT_THROW(MakeBlock({{"umbilic_derivative", std::string("median")}}), Error);
   EXPECT_NO_THROW(MakeBlock({{"umbilic_derivative", std::string("mean_curvature")}}));
+  EXPECT_THROW(MakeBlock({{"cylindric_derivative", std::string("exact")}}), Error);
+  EXPECT_NO_THROW(MakeBlock({{"cylindric_derivative", std::string("rotated_vector")}}));
 }
 
 TEST(EnergyCurvature, ZeroAtTheIdentity) {
@@ -410,28 +414,36 @@ TEST(EnergyCurvature, JacobianAtUmbilicPoints) {
 // axial edges have a dihedral angle), evaluated at the identity.
 TEST(EnergyCurvature, JacobianAtCylindricPoints) {
   const Mesh cylinder = MakeCylinder(1.0, 1.2, 12, 48);
-  Positions positions = cylinder.positions();
-  auto blocks = AddBlocks(cylinder, &positions);
-  double worst_kappa1 = 0, worst_kappa2 = 0;
-  int checked = 0;
-  for (int v = 0; v < cylinder.num_vertices(); ++v) {
-    if (cylinder.om().is_boundary(cylinder.om().vertex_handle(v))) continue;
-    ASSERT_EQ(PointOf(cylinder, positions, v), CurvaturePoint::kCylindric) << v;
-    const Check check = ProbeBlock(blocks->problem.GetCostFunctionForResidualBlock(blocks->ids[v]),
-                                   ParametersOf(blocks->problem, blocks->ids[v]));
-    worst_kappa1 = std::max(worst_kappa1, check.row_error[0]);
-    worst_kappa2 = std::max(worst_kappa2, check.row_error[1]);
-    ++checked;
+  for (const char* mode : {"trace", "rotated_vector"}) {
+    Positions positions = cylinder.positions();
+    auto blocks = AddBlocks(cylinder, &positions, {{"cylindric_derivative", std::string(mode)}});
+    double worst_kappa1 = 0, worst_kappa2 = 0;
+    int checked = 0;
+    for (int v = 0; v < cylinder.num_vertices(); ++v) {
+      if (cylinder.om().is_boundary(cylinder.om().vertex_handle(v))) continue;
+      ASSERT_EQ(PointOf(cylinder, positions, v), CurvaturePoint::kCylindric) << v;
+      const Check check = ProbeBlock(blocks->problem.GetCostFunctionForResidualBlock(blocks->ids[v]),
+                                     ParametersOf(blocks->problem, blocks->ids[v]));
+      worst_kappa1 = std::max(worst_kappa1, check.row_error[0]);
+      worst_kappa2 = std::max(worst_kappa2, check.row_error[1]);
+      ++checked;
+    }
+    std::printf("cylindric points (%s), %d interior vertices: worst normwise error d kappa1 %.2e "
+                "(A.4), d kappa2 %.2e\n",
+                mode, checked, worst_kappa1, worst_kappa2);
+    EXPECT_GT(checked, 400);
+    // The non-vanishing curvature's eigenvalue is simple: A.4 is exact.
+    EXPECT_LE(worst_kappa1, 1e-6);
+    if (std::string(mode) == "trace") {
+      // The trace (A.5) adds the normal eigenvalue's derivative (measured: 4.3e-3 relative to
+      // the gradient's norm at 48 segments).
+      EXPECT_LE(worst_kappa2, 1e-2);
+    } else {
+      // The Rayleigh quotient's own derivative; differences across the double eigenvalue see
+      // its split (measured: 1.4e-4).
+      EXPECT_LE(worst_kappa2, 1e-3);
+    }
   }
-  std::printf("cylindric points, %d interior vertices: worst normwise error d kappa1 %.2e (A.4), "
-              "d kappa2 %.2e (A.5 via the trace)\n",
-              checked, worst_kappa1, worst_kappa2);
-  EXPECT_GT(checked, 400);
-  // The non-vanishing curvature's eigenvalue is simple: A.4 is exact.
-  EXPECT_LE(worst_kappa1, 1e-6);
-  // The vanishing one comes from the trace (A.5), which adds the normal eigenvalue's derivative
-  // (measured: 4.3e-3 relative to the gradient's norm at 48 segments).
-  EXPECT_LE(worst_kappa2, 1e-2);
 }
 
 // The derivatives drive a solver: Levenberg-Marquardt on the curvature energy alone recovers a

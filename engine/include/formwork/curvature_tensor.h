@@ -107,6 +107,19 @@ enum class UmbilicDerivative {
   kMeanCurvature,
 };
 
+/// The derivative of the vanishing curvature at cylindric points (A.1.2 case 2).
+enum class CylindricDerivative {
+  /// trace(dK) - d kappa_distinct, eq. (A.5) as printed (2 dH minus the other curvature). It
+  /// adds the normal eigenvalue's derivative, which the value does not contain: against
+  /// central differences 0.4% of the gradient on a cylinder and up to 60% at the straight
+  /// creases of the fandisk (rank-one tensors). Default, the thesis's.
+  kTrace,
+  /// u^T dK u on the basis vector SelectPrincipalCurvatures rotated away from the normal hint:
+  /// the derivative of the Rayleigh quotient the value is (matches differences to 2.5e-7 at
+  /// those creases).
+  kRotatedVector,
+};
+
 /// Principal curvatures of one tensor (thesis 3.3.1 and THESIS-NOTES.md).
 struct PrincipalCurvatures {
   double kappa1 = 0;  ///< the larger signed principal curvature
@@ -120,7 +133,7 @@ struct PrincipalCurvatures {
   double normal_eigenvalue = 0;                       ///< the discarded eigenvalue
   CurvaturePoint point = CurvaturePoint::kUmbilic;
   /// In the cylindric case, which curvature is the non-vanishing one (1 or 2): its derivative
-  /// is exact (A.4), the other one's is approximated through the trace (A.5).
+  /// is exact (A.4), the other one's per CylindricDerivative.
   int distinct = 1;
   /// Eigenvectors of kappa1 and kappa2 (u_j of eq. A.4), i.e. direction2 and direction1.
   Eigen::Vector3d eigenvector1 = Eigen::Vector3d::UnitY();
@@ -163,12 +176,13 @@ PrincipalCurvatures SelectPrincipalCurvatures(
 
 /// d kappa1 and d kappa2 for a tensor derivative dK (A.1.2): case 1 (kGeneric) by eq. (A.4),
 /// d lambda = u^T dK u; case 2 (kCylindric) the non-vanishing curvature by (A.4) and the other
-/// by d trace(K) - d kappa_nonvanishing (eq. A.5: 2 dH minus the other); case 3 (kUmbilic) per
-/// `umbilic` (eq. A.6 or the tangent average).
+/// per `cylindric`; case 3 (kUmbilic) per `umbilic` (eq. A.6 or the tangent average).
 Eigen::Vector2d PrincipalCurvatureDerivative(const PrincipalCurvatures& curvatures,
                                              const Eigen::Matrix3d& tensor_derivative,
                                              UmbilicDerivative umbilic =
-                                                 UmbilicDerivative::kTangentAverage);
+                                                 UmbilicDerivative::kTangentAverage,
+                                             CylindricDerivative cylindric =
+                                                 CylindricDerivative::kTrace);
 
 /// Per-vertex flags of EstimatePrincipalCurvatures.
 enum CurvatureFlag : int {
