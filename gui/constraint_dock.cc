@@ -19,6 +19,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSlider>
+#include <QDoubleSpinBox>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QTimer>
@@ -70,6 +71,7 @@ ConstraintDock::ConstraintDock(MeshView& view, const formwork::PluginRegistry& r
   connect(set_, &ConstraintSet::Changed, this, [this] {
     RebuildTable();
     UpdateOverlay();
+    ShowPositionWeight();
   });
   connect(set_, &ConstraintSet::OutcomesChanged, this, &ConstraintDock::RebuildTable);
   connect(curve_tool_, &CurveTool::CurveFinished, this, &ConstraintDock::OnCurveFinished);
@@ -170,6 +172,18 @@ void ConstraintDock::BuildUi() {
   max_iterations_->setRange(1, 1000);
   max_iterations_->setValue(50);
   solve_row->addWidget(max_iterations_);
+  solve_row->addWidget(new QLabel(tr("Position weight"), body));
+  position_weight_ = new QDoubleSpinBox(body);
+  position_weight_->setDecimals(6);
+  position_weight_->setRange(0.0, 1e6);
+  position_weight_->setSingleStep(kDriftPositionWeight);
+  position_weight_->setValue(set_->position_weight());
+  position_weight_->setToolTip(
+      tr("k_pos: pulls every vertex softly towards the input. 0.001 by default while nothing is fixed, "
+         "so a solve does not drift the whole mesh (the other energies ignore rigid motions)"));
+  connect(position_weight_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+          &ConstraintDock::OnPositionWeightChanged);
+  solve_row->addWidget(position_weight_);
   solve_button_ = make_button(solve_row, tr("Solve"), &ConstraintDock::Solve);
   cancel_button_ = make_button(solve_row, tr("Cancel"), &ConstraintDock::Cancel);
   cancel_button_->setEnabled(false);
@@ -544,6 +558,18 @@ void ConstraintDock::UpdateOverlay() {
     overlay_->Clear();
   }
   if (view_.has_mesh()) RenderView(view_);
+}
+
+void ConstraintDock::ShowPositionWeight() {
+  if (position_weight_ == nullptr) return;
+  const QSignalBlocker block(position_weight_);
+  position_weight_->setValue(set_->position_weight());
+}
+
+void ConstraintDock::OnPositionWeightChanged(double weight) {
+  if (weight == set_->position_weight()) return;
+  set_->SetPositionWeight(weight);
+  Q_EMIT SetupEdited(/*live=*/false);
 }
 
 void ConstraintDock::StoreIn(formwork::Session& session) const {

@@ -23,6 +23,7 @@
 #include "formwork/session.h"
 
 class QAction;
+class QDoubleSpinBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -69,6 +70,9 @@ class ConstraintDock : public QDockWidget {
   QTableWidget& table() { return *table_; }
   QSlider& factor_slider() { return *factor_slider_; }
   QSpinBox& max_iterations() { return *max_iterations_; }
+  /// The soft position weight k_pos of the solves (ConstraintSet::position_weight: 1e-3
+  /// against rigid drift while nothing is fixed); editing it is an edit of the setup.
+  QDoubleSpinBox& position_weight() { return *position_weight_; }
   QLabel& status() { return *status_; }
   /// The tool actions (exclusive among themselves), for the main window's toolbar.
   QAction* camera_action() const { return camera_action_; }
@@ -139,6 +143,8 @@ class ConstraintDock : public QDockWidget {
   void OnSelectionChanged(int row);
   void OnCellChanged(int row, int column);
   void OnSliderMoved(int value);
+  void OnPositionWeightChanged(double weight);
+  void ShowPositionWeight();
   void OnHandleDragged(const Eigen::Vector3d& translation, bool final);
   void OnFinished(std::shared_ptr<const formwork::DeformationResult> result);
   void OnCancelled(bool superseded);
@@ -162,6 +168,7 @@ class ConstraintDock : public QDockWidget {
   QSlider* factor_slider_ = nullptr;
   QLabel* slider_label_ = nullptr;
   QSpinBox* max_iterations_ = nullptr;
+  QDoubleSpinBox* position_weight_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QLabel* status_ = nullptr;
   QPushButton* solve_button_ = nullptr;

@@ -2,9 +2,11 @@
 #include "constraint_set.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <utility>
 
+#include "formwork/error.h"
 #include "formwork/selection.h"
 
 namespace formwork_gui {
@@ -38,6 +40,33 @@ void ConstraintSet::SetFixed(std::vector<int> vertices) {
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
   fixed_ = std::move(vertices);
   kept_.erase("fixed");  // the tools' set replaces whatever selectors were fixed before
+  Q_EMIT Changed();
+}
+
+bool ConstraintSet::holds_mesh() const {
+  if (!fixed_.empty() || kept_.contains("fixed")) return true;
+  return std::any_of(items_.begin(), items_.end(), [](const ToolConstraint& c) { return c.type == "position"; });
+}
+
+double ConstraintSet::position_weight() const {
+  const nlohmann::json& weights = kept_.value("weights", nlohmann::json());
+  if (weights.is_object()) {
+    const nlohmann::json& position = weights.value("position", nlohmann::json());
+    // A loaded setup's weights are its author's: without a position weight it has the
+    // engine's default, as `formwork deform` would solve it.
+    return position.is_number() ? position.get<double>() : 0.0;
+  }
+  return holds_mesh() ? 0.0 : kDriftPositionWeight;
+}
+
+void ConstraintSet::SetPositionWeight(double weight) {
+  if (!std::isfinite(weight) || weight < 0) {
+    throw formwork::Error("weights.position", "must be a finite number >= 0");
+  }
+  if (!kept_.contains("weights") || !kept_["weights"].is_object()) {
+    kept_["weights"] = {{"conformal", 1.0}, {"areal", 1.0}};
+  }
+  kept_["weights"]["position"] = weight;
   Q_EMIT Changed();
 }
 
@@ -161,7 +190,10 @@ std::optional<int> ConstraintSet::FromSetupJson(const nlohmann::json& setup) {
 
 nlohmann::json ConstraintSet::ToSetupJson(const SolveLimits& limits) const {
   nlohmann::json document = kept_;
-  if (!document.contains("weights")) document["weights"] = {{"conformal", 1.0}, {"areal", 1.0}};
+  if (!document.contains("weights")) {
+    document["weights"] = {{"conformal", 1.0}, {"areal", 1.0}};
+    if (!holds_mesh()) document["weights"]["position"] = kDriftPositionWeight;
+  }
   if (!fixed_.empty()) document["fixed"] = nlohmann::json::array({fixed_});
   nlohmann::json constraints = nlohmann::json::array();
   for (const ToolConstraint& c : items_) {

@@ -53,6 +53,13 @@ bool IsCurveType(const std::string& type);
 /// selector) with fewer than two control vertices.
 formwork::SurfacePath CurvePath(const formwork::Mesh& mesh, const ToolConstraint& constraint);
 
+/// The soft position weight k_pos (energy.position, thesis eq. 3.19) the GUI's own setups get
+/// while nothing holds the mesh in place (no fixed vertices, no handle): the conformal and areal
+/// energies do not change under translations and rotations (and the conformal one under
+/// scaling), so J^T J has those motions as a null space and the solver's steps drift the
+/// whole mesh along it. The thesis uses 0.001 against this (3.3.2).
+constexpr double kDriftPositionWeight = 1e-3;
+
 /// Solver limits the GUI sets for its solves.
 struct SolveLimits {
   int max_iterations = 50;
@@ -70,6 +77,16 @@ class ConstraintSet : public QObject {
   const std::vector<ToolConstraint>& items() const { return items_; }
   /// Vertices held where they are (hard), sorted.
   const std::vector<int>& fixed() const { return fixed_; }
+  /// Whether anything holds the mesh in place: fixed vertices or a handle.
+  bool holds_mesh() const;
+  /// The "weights"."position" ToSetupJson writes: the setup's own when it has one, else
+  /// kDriftPositionWeight while nothing holds the mesh and the set's weights are the GUI's
+  /// defaults (the setup had no "weights"), else 0 (the engine's default).
+  double position_weight() const;
+  /// Sets "weights"."position" (>= 0, finite; anything else throws formwork::Error
+  /// "weights.position: ..."). The weights object then belongs to the setup and keeps this
+  /// value whatever is fixed later.
+  void SetPositionWeight(double weight);
 
   /// Appends; returns the new index.
   int Add(ToolConstraint constraint);
@@ -79,8 +96,8 @@ class ConstraintSet : public QObject {
   void Clear();
 
   /// The constraints document (docs/constraints.md) of the set: the other keys of the setup
-  /// it was loaded from (FromSetupJson; preservation weights default to conformal 1 and areal
-  /// 1), `fixed`, one entry per constraint in order (so entry i is item i and its report label
+  /// it was loaded from (FromSetupJson; preservation weights default to conformal 1, areal 1
+  /// and position_weight()), `fixed`, one entry per constraint in order (so entry i is item i and its report label
   /// is "constraints[i] (...)"), and the solver limits over the loaded solver options.
   nlohmann::json ToSetupJson(const SolveLimits& limits) const;
   /// Replaces the set by the constraints document `setup` (a JSON object; anything else is an

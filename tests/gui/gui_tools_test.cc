@@ -13,10 +13,12 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <QAction>
 #include <QApplication>
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QMainWindow>
 #include <QMouseEvent>
 #include <QSlider>
@@ -37,6 +39,7 @@
 #include "constraint_solver.h"
 #include "formwork/deformation.h"
 #include "formwork/deformation_setup.h"
+#include "formwork/error.h"
 #include "formwork/mesh_io.h"
 #include "formwork/selection.h"
 #include "formwork/session.h"
@@ -152,6 +155,44 @@ void SaveAndCheck(MeshView& view, const std::string& name) {
   EXPECT_EQ(image.size(), QSize(kViewWidth, kViewHeight));
 }
 
+// The soft position weight against rigid drift: the GUI's own setups get k_pos = 0.001 while
+// nothing holds the mesh and 0 (the engine's default) once something does; a setup loaded with
+// its own weights keeps them (so the GUI solves it as `formwork deform` does), and a weight the
+// user set stays.
+TEST(ConstraintSet, PositionWeightAgainstDriftOnlyWhileNothingIsFixed) {
+  ConstraintSet set;
+  ToolConstraint length;
+  length.control_vertices = {100, 20000};
+  set.Add(length);
+  EXPECT_FALSE(set.holds_mesh());
+  EXPECT_EQ(set.position_weight(), kDriftPositionWeight);
+  EXPECT_EQ(set.ToSetupJson({})["weights"]["position"], kDriftPositionWeight);
+  set.SetFixed({3, 1});
+  EXPECT_TRUE(set.holds_mesh());
+  EXPECT_EQ(set.position_weight(), 0.0);
+  EXPECT_FALSE(set.ToSetupJson({})["weights"].contains("position"));
+  set.SetFixed({});
+  ToolConstraint handle;
+  handle.type = "position";
+  handle.vertices = {7};
+  set.Add(handle);
+  EXPECT_EQ(set.position_weight(), 0.0);
+
+  set.FromSetupJson(nlohmann::json::parse(R"({"weights": {"conformal": 1, "areal": 2},
+      "constraints": [{"type": "length", "path": {"vertices": [1, 2], "closed": false}, "factor": 0.5}]})"));
+  EXPECT_EQ(set.position_weight(), 0.0);
+  EXPECT_EQ(set.ToSetupJson({})["weights"], nlohmann::json::parse(R"({"conformal": 1, "areal": 2})"));
+
+  set.Clear();
+  set.SetPositionWeight(0.25);
+  set.SetFixed({0});
+  EXPECT_EQ(set.position_weight(), 0.25);
+  EXPECT_EQ(set.ToSetupJson({})["weights"]["position"], 0.25);
+  EXPECT_THROW(set.SetPositionWeight(-1.0), formwork::Error);
+  EXPECT_THROW(set.SetPositionWeight(std::nan("")), formwork::Error);
+  EXPECT_EQ(set.position_weight(), 0.25);
+}
+
 TEST(ConstraintTools, CurveDrawnByClicksWithLengthFactorHalfIsSolved) {
   Workbench bench;
   MeshView& view = *bench.view;
@@ -193,7 +234,14 @@ TEST(ConstraintTools, CurveDrawnByClicksWithLengthFactorHalfIsSolved) {
   table.item(0, ConstraintDock::kWeight)->setText(QStringLiteral("100"));
   ASSERT_EQ(dock.constraints().at(0).weight, std::optional<double>(100.0));
 
+  // Nothing is fixed: the dock's setup holds the mesh softly in place (k_pos = 0.001, thesis
+  // 3.3.2), and the weights control shows it.
+  EXPECT_EQ(dock.position_weight().value(), kDriftPositionWeight);
+  EXPECT_EQ(dock.SetupJson()["weights"].value("position", 0.0), kDriftPositionWeight);
+
   dock.max_iterations().setValue(kSolveIterations);
+  // The setup solved, for running the same solve with `formwork deform -c`.
+  std::printf("setup: %s\n", dock.SetupJson().dump().c_str());
   dock.Solve();
   QTRY_VERIFY_WITH_TIMEOUT(dock.result() != nullptr, 600000);
   const formwork::DeformationResult& result = *dock.result();
@@ -219,9 +267,16 @@ TEST(ConstraintTools, CurveDrawnByClicksWithLengthFactorHalfIsSolved) {
   ASSERT_TRUE(dock.constraints().at(0).achieved.has_value());
   EXPECT_EQ(table.item(0, ConstraintDock::kAchieved)->text(), QString::number(result.constraints[0].achieved, 'g', 6));
   EXPECT_EQ(table.item(0, ConstraintDock::kTarget)->text(), QString::number(result.constraints[0].target, 'g', 6));
-  // Nothing is fixed, and the preservation energies do not change under rigid motions, so the
-  // 50 steps also move the whole bunny (measured: its bounding box ends near x 6.1..7.0, y
-  // 23.6..24.6, z -18.7..-17.9, out of the input's view); R (Reset view) looks at it again.
+  // The preservation energies do not change under rigid motions; without the soft positions
+  // the 50 steps moved the whole bunny out of view (its bounding box ended near x 6.1..7.0, y
+  // 23.6..24.6, z -18.7..-17.9). With them the centroid stays put.
+  const Eigen::RowVector3d centroid_before = Bunny().positions().colwise().mean();
+  const Eigen::RowVector3d centroid_after = result.positions.colwise().mean();
+  const double diagonal =
+      (Bunny().positions().colwise().maxCoeff() - Bunny().positions().colwise().minCoeff()).norm();
+  const double moved = (centroid_after - centroid_before).norm();
+  std::printf("centroid moved %.4g (%.4g of the bounding box diagonal %.4g)\n", moved, moved / diagonal, diagonal);
+  EXPECT_LT(moved, 0.01 * diagonal);
   view.ResetView();
   SaveAndCheck(view, "tools_curve_solved.png");
 
@@ -231,6 +286,7 @@ TEST(ConstraintTools, CurveDrawnByClicksWithLengthFactorHalfIsSolved) {
   const formwork::DeformationSetup parsed = formwork::ParseDeformationSetup(session.setup, Bunny(), "session");
   ASSERT_EQ(parsed.constraints.size(), 1u);
   EXPECT_DOUBLE_EQ(parsed.constraints[0].path.Length(Bunny()), before);
+  EXPECT_EQ(parsed.weights.position, kDriftPositionWeight);
   ASSERT_TRUE(session.result.has_value());
   EXPECT_EQ(session.result->positions, result.positions);
 }
