@@ -40,6 +40,17 @@ SurfacePath MarkedCurve(const Mesh& mesh) {
   return PlaneSection(mesh, Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d::UnitZ());
 }
 
+// A constraint of `type` on the marked curve asking twice its current value, weight 10.
+DeformationConstraint DoubledOnTheMarkedCurve(const Mesh& mesh, const std::string& type, const std::string& label) {
+  DeformationConstraint constraint;
+  constraint.type = type;
+  constraint.label = label;
+  constraint.path = MarkedCurve(mesh);
+  constraint.factor = 2.0;
+  constraint.weight = 10.0;
+  return constraint;
+}
+
 void Check(const std::string& name, const Mesh& mesh, const DeformationSetup& setup, double tolerance) {
   const DeformationResult result = Deform(mesh, setup, Plugins());
   figures::Print(name, result);
@@ -57,26 +68,14 @@ void Check(const std::string& name, const Mesh& mesh, const DeformationSetup& se
 TEST(Figure3_13, FandiskCurveLengthDoubled) {
   const Mesh& mesh = Fandisk();
   DeformationSetup setup = BaseSetup(mesh, 12);
-  DeformationConstraint length;
-  length.type = "length";
-  length.label = "curve length";
-  length.path = MarkedCurve(mesh);
-  length.factor = 2.0;
-  length.weight = 10.0;
-  setup.constraints.push_back(length);
+  setup.constraints.push_back(DoubledOnTheMarkedCurve(mesh, "length", "curve length"));
   Check("fandisk length x2", mesh, setup, 0.01);  // measured 0.2%
 }
 
 TEST(Figure3_13, FandiskNormalCurvatureDoubled) {
   const Mesh& mesh = Fandisk();
   DeformationSetup setup = BaseSetup(mesh, 12);
-  DeformationConstraint bend;
-  bend.type = "normal_curvature";
-  bend.label = "curve normal curvature";
-  bend.path = MarkedCurve(mesh);
-  bend.factor = 2.0;
-  bend.weight = 10.0;
-  setup.constraints.push_back(bend);
+  setup.constraints.push_back(DoubledOnTheMarkedCurve(mesh, "normal_curvature", "curve normal curvature"));
   Check("fandisk normal curvature x2", mesh, setup, 0.02);  // measured 0.5%
 }
 
@@ -115,13 +114,7 @@ TEST(Figure3_13, FandiskPatchAreaDoubled) {
 TEST(Figure3_13, BendJacobiansMatchDifferencesAtTheIterates) {
   const Mesh& mesh = Fandisk();
   DeformationSetup setup = BaseSetup(mesh, 3);
-  DeformationConstraint bend;
-  bend.type = "normal_curvature";
-  bend.label = "curve normal curvature";
-  bend.path = MarkedCurve(mesh);
-  bend.factor = 2.0;
-  bend.weight = 10.0;
-  setup.constraints.push_back(bend);
+  setup.constraints.push_back(DoubledOnTheMarkedCurve(mesh, "normal_curvature", "curve normal curvature"));
   const DeformationResult result = Deform(mesh, setup, Plugins());
   figures::Print("fandisk bend, 3 steps", result);
   ASSERT_TRUE(result.positions.allFinite());

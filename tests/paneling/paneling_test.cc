@@ -36,6 +36,25 @@ void Print(const std::string& name, const PanelingResult& r) {
   }
 }
 
+// The full algorithm and the two baselines of Fig. 4.11 on one design, each printed.
+struct ThreeModes {
+  PanelingResult full, single, greedy;
+};
+
+ThreeModes RunThreeModes(const PanelingDesign& design) {
+  ThreeModes runs;
+  PanelingOptions options;
+  runs.full = RunPaneling(design, Registry(), options);
+  options.mode = PanelingMode::kSingleDiscrete;
+  runs.single = RunPaneling(design, Registry(), options);
+  options.mode = PanelingMode::kGreedyLocal;
+  runs.greedy = RunPaneling(design, Registry(), options);
+  Print("full", runs.full);
+  Print("single discrete", runs.single);
+  Print("greedy local", runs.greedy);
+  return runs;
+}
+
 TEST(Paneling, PlaneGetsOnePlanarMold) {
   PanelingDesign design = PlaneDesign(20, 10, 2);
   design.iterations = 2;
@@ -137,15 +156,7 @@ TEST(Paneling, CylinderFacadeNeedsOneCylinderMoldPerBand) {
 TEST(Paneling, FullAlgorithmCostsLessThanBothBaselines) {
   PanelingDesign design = paneling_test::BumpDesign(16, 12, 3, 3, 2);
   design.iterations = 3;
-  PanelingOptions options;
-  const PanelingResult full = RunPaneling(design, Registry(), options);
-  options.mode = PanelingMode::kSingleDiscrete;
-  const PanelingResult single = RunPaneling(design, Registry(), options);
-  options.mode = PanelingMode::kGreedyLocal;
-  const PanelingResult greedy = RunPaneling(design, Registry(), options);
-  Print("full", full);
-  Print("single discrete", single);
-  Print("greedy local", greedy);
+  const auto [full, single, greedy] = RunThreeModes(design);
   std::printf("bump: full (%s) cost %.2f, %.1f%% within; single discrete %.2f, %.1f%% within; greedy %.2f, %.1f%% within\n",
               full.selected.c_str(), full.cost, full.within_thresholds_pct, single.cost, single.within_thresholds_pct,
               greedy.cost, greedy.within_thresholds_pct);
@@ -169,15 +180,7 @@ TEST(Paneling, FullAlgorithmCostsLessThanBothBaselines) {
 TEST(Paneling, FullAlgorithmOnTheHyparKeepsTheExactSingleDiscreteSolution) {
   PanelingDesign design = HyparDesign(24, 16, 2.4, 2);
   design.iterations = 3;
-  PanelingOptions options;
-  const PanelingResult full = RunPaneling(design, Registry(), options);
-  options.mode = PanelingMode::kSingleDiscrete;
-  const PanelingResult single = RunPaneling(design, Registry(), options);
-  options.mode = PanelingMode::kGreedyLocal;
-  const PanelingResult greedy = RunPaneling(design, Registry(), options);
-  Print("full", full);
-  Print("single discrete", single);
-  Print("greedy local", greedy);
+  const auto [full, single, greedy] = RunThreeModes(design);
   std::printf("hypar: full returned the %s solution, cost %.2f (interleaved %.2f); single discrete %.2f; greedy %.2f\n",
               full.selected.c_str(), full.cost, full.selected == "interleaved" ? full.cost : full.interleaved_cost,
               single.cost, greedy.cost);
