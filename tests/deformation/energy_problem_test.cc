@@ -21,8 +21,7 @@ namespace {
 const PluginRegistry& Plugins() { return testing::BuildTreePlugins(); }
 
 std::unique_ptr<EnergyBlock> Block(const std::string& id, double weight) {
-  const EnergyBlockDescriptor& d = Plugins().GetEnergyBlock(id);
-  return d.create(ResolveParameters(id, d.parameters, {{"weight", weight}}));
+  return testing::MakeBuildTreeEnergyBlock(id, {{"weight", weight}});
 }
 
 TEST(EnergyProblem, TermsPartitionTheResidualBlocksAndTheirEnergiesAddUp) {

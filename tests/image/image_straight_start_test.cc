@@ -25,8 +25,7 @@ namespace {
 const PluginRegistry& Plugins() { return testing::BuildTreePlugins(); }
 
 std::unique_ptr<EnergyBlock> Block(const std::string& id, double weight) {
-  const EnergyBlockDescriptor& d = Plugins().GetEnergyBlock(id);
-  return d.create(ResolveParameters(id, d.parameters, {{"weight", weight}}));
+  return testing::MakeBuildTreeEnergyBlock(id, {{"weight", weight}});
 }
 
 // A 200 x 150 photo's triangulation with one arc (bulging 12 px) as a curve.

@@ -5,6 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
+
+#include "formwork/energy_block.h"
+#include "formwork/parameter.h"
 #include "formwork/plugin_loader.h"
 #include "formwork/plugin_registry.h"
 
@@ -22,6 +27,13 @@ inline const PluginRegistry& BuildTreePlugins() {
   }();
   (void)loaded;
   return registry;
+}
+
+/// A fresh instance of the build tree's energy block `id` with its declared defaults, except
+/// for `values` (e.g. {{"weight", 2.0}}). Throws formwork::Error for an unknown id or value.
+inline std::unique_ptr<EnergyBlock> MakeBuildTreeEnergyBlock(const std::string& id, const ParameterValues& values) {
+  const EnergyBlockDescriptor& descriptor = BuildTreePlugins().GetEnergyBlock(id);
+  return descriptor.create(ResolveParameters(id, descriptor.parameters, values));
 }
 
 }  // namespace formwork::testing
