@@ -141,7 +141,8 @@ CurvatureProcessingSpec ParseCurvatureProcessingSpec(const Json& document, const
   if (spec.layers.empty()) root.Fail("no targets: give 'filters' (a list, may be empty) or 'scales'");
   if (root.Has("solver")) {
     const Entry s = root.Child("solver");
-    s.RequireObject({"minimizer", "max_iterations", "function_tolerance", "reinitializations", "threads"});
+    s.RequireObject({"minimizer", "max_iterations", "function_tolerance", "reinitializations", "threads",
+                     "sigma_tolerance", "sigma_window"});
     if (s.Has("minimizer")) {
       const Entry e = s.Child("minimizer");
       const std::string name = e.String();
@@ -161,6 +162,11 @@ CurvatureProcessingSpec ParseCurvatureProcessingSpec(const Json& document, const
     if (s.Has("reinitializations")) {
       spec.reinitializations = s.Child("reinitializations").Integer();
       if (spec.reinitializations < 0) s.Child("reinitializations").Fail("must not be negative");
+    }
+    if (s.Has("sigma_tolerance")) spec.sigma_tolerance = s.Child("sigma_tolerance").NonNegativeNumber();
+    if (s.Has("sigma_window")) {
+      spec.sigma_window = s.Child("sigma_window").Integer();
+      if (spec.sigma_window < 1) s.Child("sigma_window").Fail("must be at least 1");
     }
     if (s.Has("threads")) {
       spec.solver.num_threads = s.Child("threads").Integer();

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -115,6 +116,12 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
                                            const PluginRegistry& registry) {
   const auto start = std::chrono::steady_clock::now();
   if (spec.layers.empty()) throw Error("curvature processing", "no target layer");
+  if (!(spec.sigma_tolerance >= 0) || !std::isfinite(spec.sigma_tolerance)) {
+    throw Error("curvature processing", fmt::format("sigma_tolerance must be finite and >= 0, got {}", spec.sigma_tolerance));
+  }
+  if (spec.sigma_window < 1) {
+    throw Error("curvature processing", fmt::format("sigma_window must be at least 1, got {}", spec.sigma_window));
+  }
   CurvatureProcessingResult result;
   result.num_vertices = mesh.num_vertices();
   result.num_fixed = static_cast<int>(spec.fixed.size());
@@ -161,25 +168,83 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
   // after one solve, -0.55 after three).
   DeformationSetup setup = CurvatureDeformationSetup(mesh, spec, targets);
   setup.reinitializations = 0;
+
+  // Sigma after each iteration from the curvature blocks' energies. Block k's energy is
+  // weight_k sum_i A_vi |kappa'_i - kappa-hat_i|^2, sigma's numerator for layer k but with the
+  // barycentric areas of the solve's reference: the input's in the first solve, so there
+  // 1 - E / E_input is sigma exactly; a re-initialized solve's reference has other areas (on the
+  // tests' tube up to a uniform factor of about 9), so there the fraction of E_pc the solve has
+  // removed is applied to the error left at its start: sigma_k = s0 + (1 - s0)(1 - E_k / E_0).
+  auto curvature_error = [&](const IterationReport& report) {
+    double remaining = 0;
+    size_t layer = 0;  // the curvature groups come in the order of setup.constraints
+    for (const auto& [name, energy] : report.block_energies) {
+      if (layer < spec.layers.size() && name == setup.constraints[layer].label) {
+        remaining += energy / spec.layers[layer].weight;
+        ++layer;
+      }
+    }
+    // Levenberg-Marquardt reports block energies only at its last iteration.
+    return layer < spec.layers.size() ? std::numeric_limits<double>::quiet_NaN() : remaining;
+  };
+  double start_sigma = 0, start_error = 0;  // of the current solve's iteration 0
+  const std::function<bool(const IterationReport&)> user_callback = spec.solver.callback;
+  std::vector<double> trace;
+  bool stalled = false;
+  setup.solver.callback = [&](const IterationReport& report) {
+    if (user_callback && !user_callback(report)) return false;
+    const double error = curvature_error(report);
+    if (trace.empty()) start_error = error;
+    trace.push_back(start_error > 0 ? start_sigma + (1 - start_sigma) * (1 - error / start_error) : start_sigma);
+    const size_t window = static_cast<size_t>(spec.sigma_window);
+    // (false for NaN: no estimate, no stop)
+    if (spec.sigma_tolerance > 0 && trace.size() > window &&
+        trace.back() - trace[trace.size() - 1 - window] < spec.sigma_tolerance) {
+      stalled = true;
+      return false;  // Solve returns this iterate, "cancelled"; renamed "sigma" below
+    }
+    return true;
+  };
+
   const auto solve_start = std::chrono::steady_clock::now();
   Mesh current = mesh;
   double best = -std::numeric_limits<double>::infinity();
   result.solves = 0;
   for (int round = 0; round <= spec.reinitializations; ++round) {
+    trace.clear();
+    stalled = false;
+    start_sigma = round == 0 ? 0.0 : best;  // sigma of the input is 0 by (3.23)
+    const auto round_start = std::chrono::steady_clock::now();
     DeformationResult deformation = Deform(current, setup, registry);
+    if (stalled) {
+      deformation.summary.termination = "sigma";
+      deformation.summary.converged = true;
+    }
     ++result.solves;
     result.iterations += deformation.total_iterations;
     Mesh candidate = mesh;
     candidate.SetPositions(deformation.positions);
     const double sigma = score(candidate);
+    CurvatureSolveOutcome outcome;
+    outcome.iterations = deformation.total_iterations;
+    outcome.sigma = sigma;
+    outcome.termination = deformation.summary.termination;
+    outcome.sigma_trace = trace;
+    outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start).count();
     const std::string& termination = deformation.summary.termination;
     const bool stopped = termination == "cancelled" || termination.rfind("failed", 0) == 0;
-    if (round > 0 && !(sigma > best)) break;
+    const bool raised = round == 0 || sigma > best;
+    outcome.kept = raised;
+    result.rounds.push_back(std::move(outcome));
+    if (!raised) break;
+    const double gain = sigma - best;
     best = sigma;
     result.kept_solves = round + 1;
     result.deformation = std::move(deformation);
     current = std::move(candidate);
     if (stopped) break;
+    // The rule on sigma: a round that barely raised it ends the re-initialization.
+    if (round > 0 && spec.sigma_tolerance > 0 && gain < spec.sigma_tolerance) break;
   }
   result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start).count();
   result.mesh = current;
@@ -227,6 +292,17 @@ nlohmann::json CurvatureProcessingResult::ToJson() const {
   json["final_cost"] = deformation.summary.final_cost;
   json["vertices"] = num_vertices;
   json["fixed"] = num_fixed;
+  json["rounds"] = nlohmann::json::array();
+  for (const CurvatureSolveOutcome& r : rounds) {
+    nlohmann::json trace = nlohmann::json::array();
+    for (double v : r.sigma_trace) trace.push_back(number(v));
+    json["rounds"].push_back({{"iterations", r.iterations},
+                              {"sigma", number(r.sigma)},
+                              {"seconds", r.seconds},
+                              {"kept", r.kept},
+                              {"termination", r.termination},
+                              {"sigma_trace", trace}});
+  }
   json["layers"] = nlohmann::json::array();
   for (const CurvatureLayerOutcome& o : layers) {
     json["layers"].push_back(

@@ -33,12 +33,14 @@ mesh: the input Mesh. filters: a dict with the keys of a curvature filters file:
 list of {"type": scale | constant | negate | clamp | cross_scale | enhance | bilateral, "region":
 vertex selector, ...}), optionally "scales" (more target layers at coarser scales), "fixed"
 (vertex selectors), "weights" (conformal, areal, curvature, position) and "solver"
-(max_iterations, function_tolerance, reinitializations, threads); errors name the entry, e.g.
+(max_iterations, function_tolerance, reinitializations, threads, sigma_tolerance, sigma_window:
+the stopping rule on sigma); errors name the entry, e.g.
 "filters: filters[1] (scale): unknown key 'kappa3' ...". progress: optional callable taking a
 dict (iteration, cost, max_gradient, step_size) after every iteration; returning False cancels.
 
 Returns (Mesh, report): the reconstructed mesh and a dict with sigma (eq. 3.23), iterations,
-seconds, solves, converged, termination and per-layer target and achieved statistics.
+seconds, solves, converged, termination, per-layer target and achieved statistics, and rounds
+(per solve: iterations, sigma, seconds, kept, termination, sigma_trace per iteration).
 )doc");
 }
 

@@ -261,7 +261,8 @@ TEST(CurvatureFilterFile, ParsesTheIssueExample) {
                 {"type": "bilateral", "sigma_spatial": 2.0, "sigma_curvature": 0.5},
                 {"type": "enhance", "amount": 0.25, "region": {"sphere": {"center": [0, 0, 0], "radius": 0.3}}}],
     "scales": [{"radius": 3, "weight": 0.5, "filters": [{"type": "constant", "value": 1.5}]}],
-    "solver": {"reinitializations": 3, "max_iterations": 20}})"), grid, "f.json");
+    "solver": {"reinitializations": 3, "max_iterations": 20, "sigma_tolerance": 0.002, "sigma_window": 4}})"),
+                                                 grid, "f.json");
   EXPECT_EQ(spec.fixed.size(), 10u);  // rows y = 0 and y = 0.25 of the 5 x 5 grid
   ASSERT_EQ(spec.layers.size(), 2u);
   ASSERT_EQ(spec.layers[0].filters.size(), 5u);
@@ -282,6 +283,8 @@ TEST(CurvatureFilterFile, ParsesTheIssueExample) {
   EXPECT_EQ(*spec.layers[1].filters[0].value2, 1.5);
   EXPECT_EQ(spec.reinitializations, 3);
   EXPECT_EQ(spec.solver.max_iterations, 20);
+  EXPECT_EQ(spec.sigma_tolerance, 0.002);
+  EXPECT_EQ(spec.sigma_window, 4);
 }
 
 TEST(CurvatureFilterFile, ErrorsNameTheFileAndTheEntry) {
@@ -306,6 +309,10 @@ TEST(CurvatureFilterFile, ErrorsNameTheFileAndTheEntry) {
   EXPECT_EQ(ErrorOf(R"({"filter": []})").rfind("f.json: unknown key 'filter'", 0), 0u);
   EXPECT_EQ(ErrorOf(R"({"filters": [], "solver": {"reinitializations": -1}})"),
             "f.json: solver.reinitializations: must not be negative");
+  EXPECT_EQ(ErrorOf(R"({"filters": [], "solver": {"sigma_window": 0}})"),
+            "f.json: solver.sigma_window: must be at least 1");
+  EXPECT_EQ(ErrorOf(R"({"filters": [], "solver": {"sigma_tolerance": -0.1}})").rfind("f.json: solver.sigma_tolerance: ", 0),
+            0u);
 }
 
 TEST(CurvatureFilterFile, SyntaxErrorsNameTheLine) {

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "formwork/curvature_tensor.h"
+#include "formwork/error.h"
 #include "formwork/generators.h"
 #include "formwork/geometry.h"
 #include "formwork/mesh_io.h"
@@ -268,6 +269,69 @@ TEST(CurvatureProcessing, ReinitializationRaisesSigma) {
   const double once = RunRow(model.mesh, model.fixed, row, 0).sigma;
   const double thrice = RunRow(model.mesh, model.fixed, row, 2).sigma;
   EXPECT_GT(thrice, once);
+}
+
+// The per-iteration sigma read off the curvature energy is the score itself in the first solve:
+// 0 at the input, and the solve's last entry is the sigma of its result.
+TEST(CurvatureProcessing, SigmaTraceOfTheFirstSolveIsTheScore) {
+  const RevolutionModel model;
+  const Row row{"kappa1 -> 2 kappa1, one solve", 0.950, {Scale1(2.0)}};
+  const CurvatureProcessingResult result = RunRow(model.mesh, model.fixed, row, 0);
+  ASSERT_EQ(result.rounds.size(), 1u);
+  const CurvatureSolveOutcome& first = result.rounds[0];
+  ASSERT_EQ(first.sigma_trace.size(), static_cast<size_t>(first.iterations) + 1);
+  EXPECT_NEAR(first.sigma_trace.front(), 0.0, 1e-12);
+  EXPECT_NEAR(first.sigma_trace.back(), first.sigma, 1e-9);
+  EXPECT_NEAR(first.sigma, result.sigma, 1e-12);
+  EXPECT_TRUE(first.kept);
+  const nlohmann::json report = result.ToJson();
+  ASSERT_EQ(report["rounds"].size(), 1u);
+  EXPECT_EQ(report["rounds"][0]["sigma_trace"].size(), first.sigma_trace.size());
+}
+
+// The stopping rule on sigma ends a solve once sigma rises by less than the tolerance over the
+// window, and ends the rounds once a round gains less than it; the score it gives up is bounded
+// by what the rule allows to be left on the table in the stalled stretch.
+TEST(CurvatureProcessing, SigmaStoppingRuleEndsSolvesThatNoLongerRaiseSigma) {
+  const RevolutionModel model;
+  const Row row{"kappa2 -> -kappa2", 0.988, {Negate2()}};
+  const CurvatureProcessingResult full = RunRow(model.mesh, model.fixed, row);
+  CurvatureProcessingSpec spec;
+  CurvatureLayer layer;
+  layer.filters = row.filters;
+  spec.layers.push_back(layer);
+  spec.sigma_tolerance = 1e-3;
+  spec.sigma_window = 5;
+  const CurvatureProcessingResult ruled = ProcessCurvature(model.mesh, spec, Plugins());
+  std::cout << "sigma rule: sigma " << ruled.sigma << " in " << ruled.iterations << " iterations, " << ruled.solves
+            << " solves; without: " << full.sigma << " in " << full.iterations << " iterations, " << full.solves
+            << " solves\n";
+  for (const CurvatureProcessingResult* r : {&full, &ruled}) {
+    for (const CurvatureSolveOutcome& round : r->rounds) {
+      std::cout << "  " << (r == &full ? "without" : "rule") << " solve: " << round.iterations << " iterations, sigma "
+                << round.sigma << ", " << round.termination << "; trace";
+      for (double v : round.sigma_trace) std::cout << " " << std::round(1000 * v) / 1000;
+      std::cout << "\n";
+    }
+  }
+  // A re-initialized solve's trace starts at the sigma before it and ends near its own.
+  for (size_t r = 1; r < full.rounds.size(); ++r) {
+    EXPECT_NEAR(full.rounds[r].sigma_trace.front(), full.rounds[r - 1].sigma, 1e-12);
+    EXPECT_NEAR(full.rounds[r].sigma_trace.back(), full.rounds[r].sigma, 0.01) << "solve " << r;
+  }
+  EXPECT_LT(ruled.iterations, full.iterations);
+  EXPECT_GE(ruled.sigma, 0.9 * 0.988);
+  EXPECT_GT(ruled.sigma, full.sigma - 0.02);
+  ASSERT_FALSE(ruled.rounds.empty());
+  for (const CurvatureSolveOutcome& round : ruled.rounds) {
+    if (round.termination != "sigma") continue;
+    // Stopped by the rule: the last window gained less than the tolerance.
+    const std::vector<double>& t = round.sigma_trace;
+    ASSERT_GT(t.size(), 5u);
+    EXPECT_LT(t.back() - t[t.size() - 6], 1e-3);
+  }
+  spec.sigma_window = 0;
+  EXPECT_THROW(ProcessCurvature(model.mesh, spec, Plugins()), Error);
 }
 
 // A result written by `formwork curvature --out` and read back scores what the report says.

@@ -90,10 +90,30 @@ struct CurvatureProcessingSpec {
   /// Extra solves with the metric energies re-initialized on the result (3.4); the curvature
   /// targets stay.
   int reinitializations = 2;
+  /// The stopping rule on the score sigma (3.23). After every Gauss-Newton iteration sigma is
+  /// read off the curvature energy (1 - E_pc / E_pc at the input, exact in the first solve;
+  /// a re-initialized solve weights E_pc with its own reference's areas, so there the fraction
+  /// of E_pc removed is applied to the error left at its start, an estimate): a solve stops
+  /// when sigma rose by less than `sigma_tolerance` over the last `sigma_window` iterations, and
+  /// the re-initialization rounds stop once a round raised the true sigma by less than
+  /// `sigma_tolerance` (that round is kept if it raised sigma at all). 0 turns the rule off:
+  /// each solve runs to the solver's own criteria, and rounds go on while they raise sigma.
+  /// Off by default because sigma can stall and then rise again: on the tests' tube, kappa1 ->
+  /// 2 ends at 0.693 with 1e-3 over 5 iterations instead of 0.966, and kappa2 -> -kappa2's
+  /// first solve sits at 0.62 to 0.64 for 10 iterations before it climbs to 0.83. Where it
+  /// holds it saves iterations: bunny00's clamp, 35 iterations in 2 solves (sigma 0.9939)
+  /// instead of 44 in 3 (0.994); the tube's kappa2 -> -kappa2, 67 instead of 78 (0.9577 both).
+  double sigma_tolerance = 0.0;
+  int sigma_window = 5;  ///< >= 1 iterations
   SolverOptions solver = [] {
     SolverOptions options;
     options.function_tolerance = 1e-7;
     options.max_iterations = 50;
+    // Conjugate gradients preconditioned by the last factorization rarely reach the step here:
+    // on bunny00 (97,944 unknowns, the curvature energy couples two rings: 12.2 GFlop per
+    // factorization) 17 of 18 attempts (clamp 7 of 8, cross-scale 10 of 10) stopped unconverged after 18
+    // iterations, each costing about half a factorization before the factorization it saves.
+    options.reuse_factorization = false;
     return options;
   }();
 };
@@ -122,7 +142,8 @@ CurvatureTargets LayerTargets(const Mesh& mesh, const CurvatureLayer& layer);
 /// Builds a spec from a curvature filters document:
 /// {"fixed": [vertex selectors], "filters": [filters], "scales": [{"radius", "weight",
 /// "filters"}], "weights": {"conformal", "areal", "curvature", "position"}, "solver":
-/// {"minimizer", "max_iterations", "function_tolerance", "reinitializations", "threads"},
+/// {"minimizer", "max_iterations", "function_tolerance", "reinitializations", "threads",
+/// "sigma_tolerance", "sigma_window"},
 /// "description"}.
 /// "filters" is the barycentric layer (weight weights.curvature, default 1); each "scales"
 /// entry one more layer. A filter is {"type", "region": vertex selector, ...its parameters}.

@@ -51,6 +51,21 @@ struct CurvatureLayerOutcome {
   int frozen = 0;
 };
 
+/// One solve of `ProcessCurvature`: the first, then each re-initialization round (3.4).
+struct CurvatureSolveOutcome {
+  int iterations = 0;
+  double sigma = 0;     ///< eq. (3.23) over all layers for this solve's result
+  double seconds = 0;   ///< wall time of the solve
+  bool kept = false;    ///< false: it did not raise sigma and was discarded
+  /// The solver's termination, or "sigma" when the stopping rule on sigma ended the solve
+  /// (CurvatureProcessingSpec::sigma_tolerance).
+  std::string termination;
+  /// Sigma after each iteration, iteration 0 (the solve's start) first, read off the curvature
+  /// energy as the stopping rule reads it (CurvatureProcessingSpec::sigma_tolerance): exact in
+  /// the first solve; in later ones it starts at the previous solve's sigma and is an estimate.
+  std::vector<double> sigma_trace;
+};
+
 struct CurvatureProcessingResult {
   Mesh mesh;  ///< the reconstructed surface (connectivity of the input)
   /// Eq. (3.23) over all layers together (sums of numerators and denominators): equal to the
@@ -63,6 +78,7 @@ struct CurvatureProcessingResult {
   /// Solves whose result was kept: a re-initialization round that does not raise sigma is
   /// discarded and ends the iteration (3.4 "until convergence").
   int kept_solves = 0;
+  std::vector<CurvatureSolveOutcome> rounds;  ///< one per solve performed, in order
   double seconds = 0;     ///< wall time of the whole processing (targets, solves, scoring)
   double solve_seconds = 0;  ///< of the solves alone
   int num_vertices = 0, num_fixed = 0;
@@ -70,7 +86,7 @@ struct CurvatureProcessingResult {
   /// The report of `formwork curvature --report`: sigma, iterations, seconds, solve_seconds,
   /// solves, kept_solves, converged, termination, vertices, fixed, layers [{radius, weight, sigma,
   /// frozen, original, target, achieved: {kappa1, kappa2: {min, max, mean, rms}}, error}],
-  /// final_cost.
+  /// final_cost, rounds [{iterations, sigma, seconds, kept, termination, sigma_trace}].
   nlohmann::json ToJson() const;
 };
 
@@ -87,7 +103,9 @@ std::vector<bool> FrozenCurvatures(const Mesh& mesh, const std::vector<int>& fix
 
 /// Computes each layer's targets on `mesh` (a frozen vertex, see FrozenCurvatures, keeps its
 /// original curvatures as targets), reconstructs with up to `spec.reinitializations`
-/// re-initialization rounds (3.4), stopping early when a round does not raise sigma, and scores. Energy blocks come from
+/// re-initialization rounds (3.4), stopping early when a round does not raise sigma (or, with
+/// `spec.sigma_tolerance`, raises it by less than that; solves stop by the same rule), and
+/// scores. Throws formwork::Error if `spec.sigma_tolerance` < 0 or `spec.sigma_window` < 1. Energy blocks come from
 /// `registry` (energy.curvature, energy.conformal, energy.areal, energy.position). Throws
 /// formwork::Error if a block is missing or the spec has no layer.
 CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProcessingSpec& spec,
