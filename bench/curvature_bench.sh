@@ -5,6 +5,9 @@
 # on fandisk (Fig. 3.23). Prints sigma, iterations, seconds and frozen (fixed vertices whose
 # targets no solve can reach) per case and leaves the reports in $OUT.
 # Usage: bench/curvature_bench.sh BUILD_DIR [OUT_DIR]
+# SIGMA_TOLERANCE=0.001 in the environment adds the stopping rule on sigma to every case
+# ("solver": {"sigma_tolerance": ...}, CurvatureProcessingSpec::sigma_tolerance). Each case runs
+# under /usr/bin/time; its wall, user and system seconds go to $OUT/CASE.time.
 set -eu
 BUILD=${1:?usage: curvature_bench.sh BUILD_DIR [OUT_DIR]}
 OUT=${2:-$BUILD/curvature_bench}
@@ -16,22 +19,25 @@ mkdir -p "$OUT"
 # bunny00 stands on y = -0.493 (unit box): its base is the vertices below y = -0.47. The clamp
 # interval +-30 is about the 90th percentile of |kappa| on bunny00 (the thesis gives none).
 BASE='{"below_plane": {"point": [0, -0.47, 0], "normal": [0, 1, 0]}}'
+SOLVER=''
+if [ -n "${SIGMA_TOLERANCE:-}" ]; then SOLVER=", \"solver\": {\"sigma_tolerance\": $SIGMA_TOLERANCE}"; fi
 cat > "$OUT/bunny_clamp.json" <<JSON
-{"fixed": [$BASE], "filters": [{"type": "clamp", "min": -30, "max": 30}]}
+{"fixed": [$BASE], "filters": [{"type": "clamp", "min": -30, "max": 30}]$SOLVER}
 JSON
 cat > "$OUT/bunny_cross_scale.json" <<JSON
-{"fixed": [$BASE], "filters": [{"type": "cross_scale", "radius": 4}]}
+{"fixed": [$BASE], "filters": [{"type": "cross_scale", "radius": 4}]$SOLVER}
 JSON
 cat > "$OUT/bunny_enhance.json" <<JSON
-{"fixed": [$BASE], "filters": [{"type": "enhance", "amount": 0.5}]}
+{"fixed": [$BASE], "filters": [{"type": "enhance", "amount": 0.5}]$SOLVER}
 JSON
 cat > "$OUT/fandisk_clamp.json" <<JSON
-{"filters": [{"type": "clamp", "min": -5}]}
+{"filters": [{"type": "clamp", "min": -5}]$SOLVER}
 JSON
 
 run() {
   mesh=$1 case=$2
-  "$FORMWORK" curvature "$MESHES/$mesh" --filters "$OUT/$case.json" --out "$OUT/$case.off" \
+  /usr/bin/time -f "%e %U %S" -o "$OUT/$case.time" \
+    "$FORMWORK" curvature "$MESHES/$mesh" --filters "$OUT/$case.json" --out "$OUT/$case.off" \
     --report "$OUT/$case.report.json" --overwrite --quiet
 }
 run bunny00.off bunny_cross_scale
@@ -42,9 +48,12 @@ python3 - "$OUT" <<'PY'
 import json, sys
 out = sys.argv[1]
 thesis = {"bunny_clamp": .821, "bunny_cross_scale": .963, "bunny_enhance": .721, "fandisk_clamp": None}
-print(f"{'case':<20} {'sigma':>7} {'thesis':>7} {'iter':>5} {'solves':>6} {'seconds':>8} {'frozen':>7}")
+print(f"{'case':<20} {'sigma':>7} {'thesis':>7} {'iter':>5} {'solves':>6} {'seconds':>8} {'user':>7} {'system':>7} "
+      f"{'frozen':>7}  iterations per solve")
 for case, t in thesis.items():
     r = json.load(open(f"{out}/{case}.report.json"))
-    print(f"{case:<20} {r['sigma']:7.3f} {t if t else '-':>7} {r['iterations']:5d} {r['solves']:6d} {r['seconds']:8.1f} "
-          f"{r['layers'][0].get('frozen', 0):7d}")
+    wall, user, system = (float(v) for v in open(f"{out}/{case}.time").read().split()[-3:])
+    rounds = " ".join(f"{x['iterations']}{'' if x['kept'] else '(discarded)'}" for x in r.get("rounds", []))
+    print(f"{case:<20} {r['sigma']:7.3f} {t if t else '-':>7} {r['iterations']:5d} {r['solves']:6d} {wall:8.1f} "
+          f"{user:7.1f} {system:7.1f} {r['layers'][0].get('frozen', 0):7d}  {rounds}")
 PY
