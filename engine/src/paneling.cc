@@ -162,7 +162,8 @@ int AdoptMold(State& state, const Mold& mold, int segment) {
 }
 
 // The initialization of 4.3.3: panels failing the target thresholds get a separate mold of the
-// cheapest type meeting the current ones. Returns how many were replaced.
+// cheapest type meeting `current`, the thresholds of the discrete step that follows. Returns
+// how many were replaced.
 int Reinitialize(State& state, const PanelingThresholds& /*target: per sample, State::targets*/,
                 const PanelingThresholds& current) {
   const SolutionMeasure measure = MeasureSolution(state);
@@ -416,18 +417,28 @@ PanelingResult RunPaneling(const PanelingDesign& design, const PluginRegistry& r
         PanelingStepReport continuous = ContinuousStep(state, design.continuous_iterations);
         continuous.thresholds = current;
         report_step(continuous, iteration + 1);
+        // The initialization of 4.3.3 "is applied before every discrete optimization", so it
+        // refits at the thresholds of the discrete step it prepares, as the first one does: the
+        // next iteration's, and the targets before the final step. Refitting at this
+        // iteration's looser ones left the final step alone to jump to the targets, on a network
+        // the continuous steps had shaped for panels that only the loose thresholds admit: on
+        // the all-types hypar of tests/paneling the cylinders of 16 to 9.3 mm left 12 segments
+        // with no panel within the targets (12 custom molds, cost 1067 against 252 for a
+        // single discrete step on F); refitted at the targets, the failing cylinders become
+        // paraboloids and tori, the continuous step registers them (E 100 -> 0.48) and the
+        // final step finds 6 molds, cost 243.
+        const PanelingThresholds next = thresholds_at(iteration + 1);
         const auto step_start = std::chrono::steady_clock::now();
         PanelingStepReport reinit;
         reinit.stage = "reinitialize";
-        reinit.thresholds = current;
-        Reinitialize(state, target, current);
+        reinit.thresholds = next;
+        Reinitialize(state, target, next);
         reinit.seconds = Elapsed(step_start);
         report_step(reinit, iteration + 1);
-        // The initialization of 4.3.3 ends with a continuous step and "is applied before every
-        // discrete optimization": the refitted panels and the network are registered together
-        // before the next discrete step sees them.
+        // The initialization ends with a continuous step: the refitted panels and the network
+        // are registered together before the next discrete step sees them.
         PanelingStepReport registered = ContinuousStep(state, design.continuous_iterations);
-        registered.thresholds = current;
+        registered.thresholds = next;
         report_step(registered, iteration + 1);
       }
       UpdateSampleNormals(state);

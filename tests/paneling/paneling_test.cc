@@ -169,22 +169,24 @@ TEST(Paneling, FullAlgorithmCostsLessThanBothBaselines) {
   EXPECT_TRUE(AllFinite(full) && AllFinite(single) && AllFinite(greedy));
 }
 
-// With all five types the hypar is the opposite case: every panel is a patch of one paraboloid,
-// so the single discrete step on F is already exact (3 paraboloid molds, cost 252.0), while the
-// loose thresholds of the first iterations let cylinders in and the continuous steps shape the
-// network for them. Measured: the
-// interleaved solution costs 1067.0 after 3 iterations (the final discrete step at the targets
-// on a network shaped for the cylinders the loose thresholds allowed: 12 custom molds, 87.5%
-// within) and 357.5 after the thesis's 10 (20 molds, 100% within); `full` then returns the single
-// discrete solution, and mold reuse still makes it far cheaper than greedy local fitting.
-TEST(Paneling, FullAlgorithmOnTheHyparKeepsTheExactSingleDiscreteSolution) {
+// With all five types every panel of the hypar is a patch of one paraboloid, so a single
+// discrete step on F is already nearly optimal (3 paraboloid molds, cost 252.0), while the loose
+// thresholds of the first iterations let cheaper cylinders in and the continuous steps shape the
+// network for them (up to 15 cm off F). The re-initialization before the final step refits the
+// cylinders failing the targets at the targets, so the final step starts from paraboloids and
+// tori registered on the network. Measured (3 iterations): interleaved 243.0 (6 molds, 100%
+// within) against 252.0 single discrete and 2112.0 greedy; before, when that re-initialization
+// refitted at the last iteration's loose thresholds, the interleaved solution cost 1067.0 (12
+// custom molds, 87.5% within) and `full` returned the single discrete one.
+TEST(Paneling, FullAlgorithmOnTheHyparBeatsTheExactSingleDiscreteStep) {
   PanelingDesign design = HyparDesign(24, 16, 2.4, 2);
   design.iterations = 3;
   const auto [full, single, greedy] = RunThreeModes(design);
   std::printf("hypar: full returned the %s solution, cost %.2f (interleaved %.2f); single discrete %.2f; greedy %.2f\n",
               full.selected.c_str(), full.cost, full.selected == "interleaved" ? full.cost : full.interleaved_cost,
               single.cost, greedy.cost);
-  EXPECT_LE(full.cost, single.cost + 1e-9);
+  EXPECT_EQ(full.selected, "interleaved");
+  EXPECT_LT(full.cost, single.cost);
   EXPECT_GE(full.within_thresholds_pct, single.within_thresholds_pct - 1e-9);
   EXPECT_LT(full.cost, 0.5 * greedy.cost);
   EXPECT_TRUE(AllFinite(full) && AllFinite(single) && AllFinite(greedy));
