@@ -150,9 +150,10 @@ TEST(Paneling, CylinderFacadeNeedsOneCylinderMoldPerBand) {
 // Fig. 4.11: on a freeform design, against the two baselines at the same thresholds. The bump's
 // 2 m panels are too curved for some local fits at the targets (the single discrete step on F
 // leaves custom molds), while the interleaved iteration lets the network leave F and registers
-// neighbours together. Measured (3 iterations, test costs): full 494.0 with 20 molds, 100% within,
-// no custom mold, network up to 157 mm off F; single discrete 600.0 (11 molds, 4 custom, 91.7%
-// within); greedy 1893.0 (48 molds, 91.7% within).
+// neighbours together. Measured (3 iterations, test costs): full 409.5 with 15 molds, 100% within,
+// no custom mold, network up to 171 mm off F (494.0 with 20 molds while the re-initializations
+// refitted at the iteration's own thresholds instead of the next discrete step's); single
+// discrete 600.0 (11 molds, 4 custom, 91.7% within); greedy 1893.0 (48 molds, 91.7% within).
 TEST(Paneling, FullAlgorithmCostsLessThanBothBaselines) {
   PanelingDesign design = paneling_test::BumpDesign(16, 12, 3, 3, 2);
   design.iterations = 3;
