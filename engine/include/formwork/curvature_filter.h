@@ -111,8 +111,9 @@ struct CurvatureProcessingSpec {
     options.max_iterations = 50;
     // Conjugate gradients preconditioned by the last factorization rarely reach the step here:
     // on bunny00 (97,944 unknowns, the curvature energy couples two rings: 12.2 GFlop per
-    // factorization) 17 of 18 attempts (clamp 7 of 8, cross-scale 10 of 10) stopped unconverged after 18
-    // iterations, each costing about half a factorization before the factorization it saves.
+    // factorization) 37 of 45 attempts in four clamp and cross-scale runs stopped unconverged
+    // after 18 iterations, each costing about half a factorization before the factorization
+    // that follows anyway (BENCHMARKS.md, issue 4).
     options.reuse_factorization = false;
     return options;
   }();
