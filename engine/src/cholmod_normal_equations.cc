@@ -129,7 +129,20 @@ cholmod_factor* CholmodNormalEquations::Analyze(cholmod_sparse* jtj) {
   // the block graph (one node per parameter block, 9x fewer edges) and the block order is
   // expanded back. Small problems keep CHOLMOD's default (AMD), which is cheap and as good.
   const int num_blocks = block_starts_.empty() ? 0 : static_cast<int>(block_starts_.size()) - 1;
-  if (num_blocks >= kMinBlocksForMetis && num_blocks < n_) {
+  const bool metis_candidate = num_blocks >= kMinBlocksForMetis && num_blocks < n_;
+  if (metis_candidate && n_ <= kMaxColumnsForAmdProbe) {
+    // METIS saves a quarter of the flops or so, which pays for its analysis only when a
+    // factorization is expensive. On problems this size AMD's analysis costs a third of
+    // METIS's (a 2D image of 20k unknowns: 0.014 s against 0.047 s, for 1.1e8 flops either
+    // way), so AMD is analysed first and kept when its factorization is cheap.
+    common_.nmethods = 1;
+    common_.method[0].ordering = CHOLMOD_AMD;
+    cholmod_factor* factor = cholmod_analyze(jtj, &common_);
+    common_.nmethods = 0;
+    if (factor != nullptr && common_.fl < kMinFlopsForMetis) return factor;
+    if (factor != nullptr) cholmod_free_factor(&factor, &common_);
+  }
+  if (metis_candidate) {
     std::vector<int> block_of_column(static_cast<size_t>(n_), -1);
     for (int b = 0; b < num_blocks; ++b) {
       for (int c = block_starts_[b]; c < block_starts_[b + 1]; ++c) block_of_column[c] = b;

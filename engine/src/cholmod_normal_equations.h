@@ -80,6 +80,11 @@ class CholmodNormalEquations {
  private:
   /// Below this many parameter blocks CHOLMOD's default ordering (AMD) is used.
   static constexpr int kMinBlocksForMetis = 2000;
+  /// Up to this many unknowns AMD is analysed first, and kept (METIS not run) when its
+  /// factorization would take fewer than kMinFlopsForMetis flops: about 0.1 s here, where the
+  /// flops METIS saves are worth less than its analysis. Larger problems always use METIS.
+  static constexpr int kMaxColumnsForAmdProbe = 50000;
+  static constexpr double kMinFlopsForMetis = 5e8;
 
   /// Factorizations estimated below this many flops run the BLAS on one thread.
   static constexpr double kMinFlopsForBlasThreads = 1e9;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <memory>
 
 #include <fmt/format.h>
@@ -244,12 +245,21 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
   const PositionTargets positions = ResolvePositionTargets(undeformed, setup);
   const Positions& position_targets = positions.targets;
   const std::vector<bool>& hard = positions.hard;
-  if (setup.initial_positions) {
-    CheckPositions(*setup.initial_positions, reference_in, "initial_positions");
-    if (setup.planar && (setup.initial_positions->col(2).array() != undeformed.col(2).array()).any()) {
-      throw Error("deform", "initial_positions: a planar deformation must start in the mesh's plane "
-                            "(z as in the mesh)");
+  auto check_start = [&](const Positions& start, const char* name) {
+    CheckPositions(start, reference_in, name);
+    if (setup.planar && (start.col(2).array() != undeformed.col(2).array()).any()) {
+      throw Error("deform", fmt::format("{}: a planar deformation must start in the mesh's plane "
+                                        "(z as in the mesh)", name));
     }
+  };
+  if (setup.initial_positions) check_start(*setup.initial_positions, "initial_positions");
+  if (setup.initial_positions && setup.initial_positions_provider) {
+    throw Error("deform", "give initial_positions or initial_positions_provider, not both");
+  }
+  // The provided start runs while the first problem is built (its terms need no positions).
+  std::future<std::optional<Positions>> provided_start;
+  if (setup.initial_positions_provider) {
+    provided_start = std::async(std::launch::async, setup.initial_positions_provider);
   }
 
   DeformationResult result;
@@ -285,8 +295,29 @@ DeformationResult Deform(const Mesh& reference_in, const DeformationSetup& setup
     }
     EnergyProblem builder(reference, x.data(), vertex_weights, setup.solver.num_threads);
     AddDeformationTerms(builder, reference_in, setup, undeformed, positions, registry, &scalars);
-    if (setup.planar) ConstrainToPlane(reference, x.data(), builder.problem());
-    result.summary = Solve(builder.problem(), setup.solver, builder.Groups());
+    if (provided_start.valid()) {
+      // The blocks hold pointers into x, so the start is copied into x's own storage.
+      if (const std::optional<Positions> start = provided_start.get()) {
+        check_start(*start, "initial_positions_provider");
+        x = *start;
+        for (int v = 0; v < num_vertices; ++v) {
+          if (hard[v]) x.row(v) = position_targets.row(v);
+        }
+      }
+    }
+    SolverOptions options = setup.solver;
+    PlanarOrientation orientation;
+    if (setup.planar) {
+      orientation = ConstrainToPlane(reference, x.data(), builder.problem());
+      // Gauss-Newton checks the orientations on each trial point directly; as residual blocks
+      // (one per face) they were a third of the problem's blocks, and of its set-up.
+      if (options.minimizer == SolverOptions::Minimizer::kGaussNewton) {
+        options.point_is_admissible = [&orientation, &x] { return orientation.Holds(x.data()); };
+      } else {
+        orientation.AddGuards(x.data(), builder.problem());
+      }
+    }
+    result.summary = Solve(builder.problem(), options, builder.Groups());
     result.total_iterations += result.summary.iterations;
     if (!x.allFinite()) {
       // Solve guarantees a finite iterate; this guards the contract of DeformationResult.

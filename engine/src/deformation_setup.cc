@@ -84,9 +84,12 @@ void ParseWeights(const Entry& entry, const Mesh& mesh, DeformationWeights& weig
 
 }  // namespace
 
-void json_entry::ParseSolverEntry(const Entry& entry, DeformationSetup& setup) {
-  entry.RequireObject({"minimizer", "max_iterations", "gradient_tolerance", "step_tolerance",
-                       "function_tolerance", "threads", "reinitializations"});
+void json_entry::ParseSolverEntry(const Entry& entry, DeformationSetup& setup,
+                                  const std::set<std::string>& extra_keys) {
+  std::set<std::string> keys = {"minimizer",          "max_iterations", "gradient_tolerance", "step_tolerance",
+                                "function_tolerance", "threads",        "reinitializations"};
+  keys.insert(extra_keys.begin(), extra_keys.end());
+  entry.RequireObject(keys);
   SolverOptions& options = setup.solver;
   if (entry.Has("minimizer")) {
     const Entry e = entry.Child("minimizer");

@@ -75,7 +75,9 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
   };
   // Residuals, J^T f and J^T J at the blocks' current values. False if a cost function
   // refuses the point or anything comes back non-finite: such a point is never accepted.
+  const auto& admissible = options.point_is_admissible;
   auto evaluate = [&](IterationReport* iteration) {
+    if (admissible && !admissible()) return false;
     const bool ok = evaluator.Evaluate(&equations);
     iteration->evaluate_seconds += equations.evaluate_seconds;
     iteration->assemble_seconds += equations.assemble_seconds;
@@ -134,6 +136,7 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
       auto trial_energy = [&](double alpha) {
         ++iteration.line_search_evaluations;
         if (!free.LoadStep(x, alpha, step)) return kInfinity;
+        if (admissible && !admissible()) return kInfinity;
         return evaluator.Energy();
       };
       double alpha = 1.0;  // a)

@@ -333,19 +333,28 @@ ImageDeformationResult DeformImage(const Image& photo, const ImageDeformationSet
 
   // 3. Solve, from the quadratic model's straightened lines when there are lines to straighten
   // (image_straight_start.h) and the caller gave no start of its own.
+  // The start is computed on a second thread while Deform builds its problem.
   phase = Clock::now();
+  std::vector<StraightChain> chains;
   if (setup.straight_line_start && !deformation.initial_positions) {
-    std::vector<StraightChain> chains;
     for (size_t k = 0; k < setup.constraints.size(); ++k) {
       if (setup.constraints[k].type != "straight" || geometry[k].curve < 0) continue;
       const std::vector<int>& chain = result.mesh.curve_vertices[geometry[k].curve];
       if (chain.size() < 3) continue;
       chains.push_back({chain, setup.constraints[k].weight.value_or(kStraightDefaultWeight)});
     }
-    deformation.initial_positions = StraightLineStart(mesh, deformation, chains);
-    result.used_straight_line_start = deformation.initial_positions.has_value();
   }
-  result.start_seconds = SecondsSince(phase);
+  std::optional<DeformationSetup> start_setup;  // the start's own copy: its thread reads only that
+  if (!chains.empty()) {
+    start_setup = deformation;
+    deformation.initial_positions_provider = [&mesh, &start_setup, &chains, &result] {
+      const auto start = Clock::now();
+      std::optional<Positions> positions = StraightLineStart(mesh, *start_setup, chains);
+      result.used_straight_line_start = positions.has_value();
+      result.start_seconds = SecondsSince(start);
+      return positions;
+    };
+  }
   result.deformation = Deform(mesh, deformation, registry);
   result.solve_seconds = SecondsSince(phase);
   result.deformed = result.deformation.positions;

@@ -253,12 +253,10 @@ ImageDeformationSetup ParseImageDeformationSetup(const Json& document, int width
   if (root.Has("solver")) {
     // The solver entry of deformation constraints files, plus the image-only start choice.
     const Entry solver = root.Child("solver");
-    Json shared = solver.value();
-    if (shared.is_object() && shared.contains("straight_line_start")) {
+    json_entry::ParseSolverEntry(solver, setup.deformation, {"straight_line_start"});
+    if (solver.Has("straight_line_start")) {
       setup.straight_line_start = solver.Child("straight_line_start").Boolean();
-      shared.erase("straight_line_start");
     }
-    json_entry::ParseSolverEntry(Entry(shared, source, solver.where()), setup.deformation);
   }
   return setup;
 }

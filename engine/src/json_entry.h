@@ -209,9 +209,10 @@ inline std::string ConformalForm(const Entry& form) {
 }
 
 /// Reads the `solver` object of a constraints file (docs/constraints.md) into setup.solver and
-/// setup.reinitializations. Shared by constraints files and image constraints files. Defined in
-/// deformation_setup.cc.
-void ParseSolverEntry(const Entry& entry, DeformationSetup& setup);
+/// setup.reinitializations. Shared by constraints files and image constraints files, which
+/// read their own `extra_keys` (accepted here, listed with the rest in the unknown-key error,
+/// and otherwise ignored). Defined in deformation_setup.cc.
+void ParseSolverEntry(const Entry& entry, DeformationSetup& setup, const std::set<std::string>& extra_keys = {});
 
 }  // namespace json_entry
 }  // namespace formwork

@@ -47,11 +47,29 @@ class OrientationGuard final : public ceres::SizedCostFunction<1, 3, 3, 3> {
 
 }  // namespace
 
-void ConstrainToPlane(const Mesh& reference, double* positions, ceres::Problem& problem) {
+bool PlanarOrientation::Holds(const double* positions) const {
+  for (size_t f = 0; f < signs_.size(); ++f) {
+    const int* c = &corners_[3 * f];
+    const double area = signs_[f] * SignedDoubleArea(positions + 3 * c[0], positions + 3 * c[1], positions + 3 * c[2]);
+    if (!(area > 0)) return false;  // the negated comparison also rejects NaN
+  }
+  return true;
+}
+
+void PlanarOrientation::AddGuards(double* positions, ceres::Problem& problem) const {
+  for (size_t f = 0; f < signs_.size(); ++f) {
+    const int* c = &corners_[3 * f];
+    problem.AddResidualBlock(new OrientationGuard(signs_[f]), nullptr, positions + 3 * c[0], positions + 3 * c[1],
+                             positions + 3 * c[2]);
+  }
+}
+
+PlanarOrientation ConstrainToPlane(const Mesh& reference, double* positions, ceres::Problem& problem) {
+  PlanarOrientation orientation;
   const Positions& p = reference.positions();
-  const FaceIndices& faces = reference.faces();
+  const FaceIndices faces = reference.faces();
   const int num_vertices = reference.num_vertices();
-  if (num_vertices == 0) return;
+  if (num_vertices == 0) return orientation;
   const double z = p(0, 2);
   const double extent = (p.colwise().maxCoeff() - p.colwise().minCoeff()).norm();
   for (int v = 0; v < num_vertices; ++v) {
@@ -69,20 +87,24 @@ void ConstrainToPlane(const Mesh& reference, double* positions, ceres::Problem& 
     free[v] = present[v] && !problem.IsParameterBlockConstant(block) ? 1 : 0;
     if (free[v]) problem.SetManifold(block, new ceres::SubsetManifold(3, {2}));
   }
+  orientation.corners_.reserve(3 * static_cast<size_t>(faces.rows()));
+  orientation.signs_.reserve(static_cast<size_t>(faces.rows()));
   for (int f = 0; f < faces.rows(); ++f) {
     const int a = faces(f, 0), b = faces(f, 1), c = faces(f, 2);
     const double area = SignedDoubleArea(&p(a, 0), &p(b, 0), &p(c, 0));
     if (area == 0) {
       throw Error("deform", fmt::format("planar deformation: face {} ({} {} {}) has zero area", f, a, b, c));
     }
-    double* blocks[3] = {positions + 3 * a, positions + 3 * b, positions + 3 * c};
-    // A vertex no energy uses is not in the problem and never moves; adding it here would give
-    // it a zero column in J. Faces with all three vertices constant cannot flip.
+    // A vertex no energy uses is not in the problem and never moves; a face with such a
+    // corner cannot be evaluated by a residual block (it would give the vertex a zero column
+    // in J). Faces with all three vertices constant cannot flip.
     const bool all_present = present[a] && present[b] && present[c];
     const bool any_free = free[a] || free[b] || free[c];
     if (!all_present || !any_free) continue;
-    problem.AddResidualBlock(new OrientationGuard(area > 0 ? 1.0 : -1.0), nullptr, blocks[0], blocks[1], blocks[2]);
+    orientation.corners_.insert(orientation.corners_.end(), {a, b, c});
+    orientation.signs_.push_back(area > 0 ? 1.0 : -1.0);
   }
+  return orientation;
 }
 
 }  // namespace formwork

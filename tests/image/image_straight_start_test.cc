@@ -4,14 +4,18 @@
 // finite differences), its normal equations minimize its energy (finite-difference gradient
 // zero at the solution), it straightens chains and holds hard pins, it never returns a start
 // that folds a face, and DeformImage from it reaches the same minimum as from the rest shape.
+// Also the planar deformation's own contracts: no minimizer returns a folded triangle, and the
+// image file's solver entry.
 #include "formwork/image_straight_start.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "formwork/deformation.h"
 #include "formwork/energy_problem.h"
 #include "formwork/error.h"
 #include "formwork/image_deformation.h"
@@ -266,6 +270,78 @@ TEST_P(StraightLineStartWeights, DeformImageReachesTheSameMinimumInFewerIteratio
 }
 
 INSTANTIATE_TEST_SUITE_P(DefaultAndStiff, StraightLineStartWeights, ::testing::Values(5.0, 1000.0));
+
+// The image file's solver entry takes the deformation's keys plus straight_line_start; an
+// unknown key is refused in one line that lists both.
+TEST(ImageSolverEntry, StraightLineStartIsReadAndListedInTheUnknownKeyError) {
+  nlohmann::json document = {{"constraints", nlohmann::json::array()},
+                             {"solver", {{"straight_line_start", false}, {"max_iterations", 7}}}};
+  const ImageDeformationSetup setup = ParseImageDeformationSetup(document, 64, 48, "photo.json");
+  EXPECT_FALSE(setup.straight_line_start);
+  EXPECT_EQ(setup.deformation.solver.max_iterations, 7);
+  document["solver"] = {{"straight_start", true}};
+  try {
+    ParseImageDeformationSetup(document, 64, 48, "photo.json");
+    ADD_FAILURE() << "an unknown solver key was accepted";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    std::printf("%s\n", message.c_str());
+    EXPECT_NE(message.find("photo.json"), std::string::npos) << message;
+    EXPECT_NE(message.find("unknown key 'straight_start'"), std::string::npos) << message;
+    EXPECT_NE(message.find("straight_line_start"), std::string::npos) << message;
+    EXPECT_NE(message.find("max_iterations"), std::string::npos) << message;
+  }
+}
+
+// A soft pin pulls one interior vertex 60 px (four edge lengths) across its neighbours and past
+// the vertices held beyond 30 px, with metric energies too weak to resist: the unconstrained
+// minimum is a folded mesh with the vertex at its target. Both minimizers must stop short of any fold, Gauss-Newton through
+// SolverOptions::point_is_admissible and Levenberg-Marquardt through the guard residuals.
+TEST(PlanarDeformation, NoMinimizerReturnsAFoldedTriangle) {
+  const ImageMesh image = ArcMesh();
+  const Mesh& mesh = image.mesh;
+  const Positions rest = mesh.positions();
+  int pulled = -1;  // the vertex nearest the centre
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    const double d = std::hypot(rest(v, 0) - 100, rest(v, 1) - 110);
+    if (d < nearest) nearest = d, pulled = v;
+  }
+  const Eigen::Vector3d translate(60, 0, 0);
+  Positions at_target = rest;
+  at_target.row(pulled) += translate.transpose();
+  ASSERT_LT(MinAreaRatio(mesh, at_target), 0) << "the target must fold the mesh, or the test shows nothing";
+  for (const auto minimizer : {SolverOptions::Minimizer::kGaussNewton, SolverOptions::Minimizer::kLevenbergMarquardt}) {
+    DeformationSetup setup = PlanarSetup(1e-4, 1e-4, 0.0);
+    DeformationConstraint pin;
+    pin.type = "position";
+    pin.label = "pin";
+    pin.vertices = {pulled};
+    pin.translate = translate;
+    pin.soft = true;
+    pin.weight = 1e4;
+    setup.constraints.push_back(pin);
+    DeformationConstraint held;  // everything farther than 30 px stays: the pull must fold
+    held.type = "position";
+    held.label = "held";
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      if (std::hypot(rest(v, 0) - rest(pulled, 0), rest(v, 1) - rest(pulled, 1)) > 30) held.vertices.push_back(v);
+    }
+    setup.constraints.push_back(held);
+    setup.solver.minimizer = minimizer;
+    setup.solver.max_iterations = 40;
+    const DeformationResult result = Deform(mesh, setup, Plugins());
+    const double moved = result.positions(pulled, 0) - rest(pulled, 0);
+    const double ratio = MinAreaRatio(mesh, result.positions);
+    std::printf("%s: %s after %d iterations, vertex moved %.3f of 60 px, smallest area ratio %.3g\n",
+                result.summary.minimizer.c_str(), result.summary.termination.c_str(), result.summary.iterations,
+                moved, ratio);
+    ASSERT_TRUE(result.positions.allFinite());
+    EXPECT_GT(ratio, 0);
+    EXPECT_GT(moved, 1.0);   // it did move towards the target
+    EXPECT_LT(moved, 59.0);  // and stopped before the fold
+  }
+}
 
 }  // namespace
 }  // namespace formwork

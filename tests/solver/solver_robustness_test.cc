@@ -200,4 +200,58 @@ TEST(GaussNewton, InvertedSpringConfigurationIsNeverAccepted) {
   EXPECT_EQ(a[0], 0.0);
 }
 
+// The same configuration with an unoriented spring and the orientation as
+// SolverOptions::point_is_admissible instead of a refusing cost function: the line search must
+// take the same steps (the hook rejects exactly the points the oriented spring refused), and it
+// is asked before every evaluation, so no inadmissible point is ever evaluated.
+TEST(GaussNewton, PointIsAdmissibleRejectsTrialPointsLikeARefusingCostFunction) {
+  double a[3] = {0.0, 0.0, 0.0};
+  double b[3] = {1.0, 0.0, 0.0};
+  const double target[3] = {-5.0, 0.0, 0.0};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new Spring(1.0), nullptr, a, b);
+  problem.AddResidualBlock(new Anchor(target, 1.0), nullptr, b);
+  problem.SetParameterBlockConstant(a);
+  SolverOptions options;
+  options.max_iterations = 200;
+  int asked = 0, rejected = 0;
+  options.point_is_admissible = [&] {
+    ++asked;
+    if (b[0] > a[0]) return true;
+    ++rejected;
+    return false;
+  };
+  const SolverSummary summary = formwork::Solve(problem, options);
+  std::printf("admissible hook: %s iterations=%d b_x=%g F=%.12g asked=%d rejected=%d\n",
+              summary.termination.c_str(), summary.iterations, b[0], summary.final_cost, asked, rejected);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  ASSERT_GE(summary.iterations_report.size(), 3u);
+  EXPECT_EQ(summary.iterations_report[1].step_size, 0.25);
+  EXPECT_EQ(summary.iterations_report[1].line_search_evaluations, 4);
+  EXPECT_NEAR(summary.iterations_report[1].cost, 28.125, 1e-12);
+  EXPECT_EQ(summary.iterations_report[2].step_size, 1.0 / 16);
+  EXPECT_GT(b[0], 0.0);
+  EXPECT_LT(b[0], 1e-3);
+  EXPECT_NEAR(summary.final_cost, 26.0, 1e-5);
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(asked, rejected);
+}
+
+TEST(GaussNewton, AnInadmissibleInitialPointFailsWithoutMoving) {
+  double x[3] = {1.0, 2.0, 3.0};
+  const double target[3] = {0.0, 0.0, 0.0};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new Anchor(target, 1.0), nullptr, x);
+  SolverOptions options;
+  options.point_is_admissible = [] { return false; };
+  const SolverSummary summary = formwork::Solve(problem, options);
+  std::printf("inadmissible start: %s\n", summary.termination.c_str());
+  EXPECT_FALSE(summary.converged);
+  EXPECT_EQ(summary.termination.rfind("failed", 0), 0u) << summary.termination;
+  EXPECT_EQ(summary.iterations, 0);
+  EXPECT_EQ(x[0], 1.0);
+  EXPECT_EQ(x[1], 2.0);
+  EXPECT_EQ(x[2], 3.0);
+}
+
 }  // namespace

@@ -5,6 +5,7 @@
 // directly from C++ and Python.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,6 +89,13 @@ struct DeformationSetup {
   /// put at their targets first. Deform throws formwork::Error for a wrong size, a non-finite
   /// value, or (planar) a z that differs from the mesh's.
   std::optional<Positions> initial_positions;
+  /// A start that is expensive to compute (image deformation's straight-line start): Deform
+  /// runs it on a second thread while it builds its first problem, which needs no positions,
+  /// and starts from its result as from initial_positions (checked the same way); an empty
+  /// optional means "start from the reference". Only with initial_positions unset. It must
+  /// only read what it captures (Deform changes nothing it could see); what it throws, Deform
+  /// throws.
+  std::function<std::optional<Positions>()> initial_positions_provider;
   /// Iterative re-initialization (3.4): after a solve, the result becomes the reference of the
   /// preservation energies and the solve is repeated, this many extra times.
   int reinitializations = 0;

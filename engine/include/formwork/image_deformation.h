@@ -121,7 +121,8 @@ struct ImageDeformationResult {
   std::vector<ImageConstraintOutcome> constraints;  ///< in the order of the file
   ImageWarp warp;
   double triangulate_seconds = 0, solve_seconds = 0, render_seconds = 0, total_seconds = 0;
-  /// The part of solve_seconds spent on the straight-line start (ImageDeformationSetup).
+  /// Seconds of the straight-line start (ImageDeformationSetup). It runs on a second thread
+  /// while the solver's problem is built, so it overlaps the rest of solve_seconds.
   double start_seconds = 0;
   /// Whether the solve started from the straight-line start.
   bool used_straight_line_start = false;

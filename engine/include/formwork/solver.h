@@ -104,6 +104,14 @@ struct SolverOptions {
   /// cancel: Solve then returns at once with termination "cancelled", and the parameters hold
   /// the iterate of that report (a valid, finite point). May be empty.
   std::function<bool(const IterationReport&)> callback;
+  /// Gauss-Newton only: a constraint on the iterates that no residual expresses (e.g. "no
+  /// triangle folds" in a planar deformation). Called with the candidate already written into
+  /// the parameter blocks, before the initial point and every line-search trial is evaluated;
+  /// false rejects the point exactly as a cost function refusing it would (F = +inf: the
+  /// initial point fails, a trial step is halved), and skips its evaluation. Must not change
+  /// the parameters. Levenberg-Marquardt does not call it: there the constraint must be a
+  /// residual block whose evaluation fails. May be empty (every finite point is admissible).
+  std::function<bool()> point_is_admissible;
 };
 
 /// A named set of residual blocks (usually everything one energy block added), so the reports
