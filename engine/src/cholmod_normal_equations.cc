@@ -54,9 +54,14 @@ class ScopedBlasThreads {
 
 // OpenMP inside CHOLMOD: its supernodal factorization runs some loops (scattering A into the
 // supernodes) as parallel regions of a compile-time CHOLMOD_OMP_NUM_THREADS = 4 threads, more
-// than the machine's cores, whose barriers then spin against the BLAS and the evaluator. For a
-// small factorization this makes the regions inactive (one thread) by setting the limit of
-// active parallel levels to 0, and restores the limit afterwards. Like the BLAS setting it is
+// than the machine's cores, whose barriers then spin against the BLAS and the evaluator. Every
+// factorization makes the regions inactive (one thread) by setting the limit of active
+// parallel levels to 0, and restores the limit afterwards: the regions only copy and clear
+// memory, a few thousand times per factorization (once per supernode, 9,052 on bunny00's
+// drag), so their fork and barrier cost more than the copies. One bunny00 factorization
+// (1.32 GFlop) took 0.30 s of CPU with them on one BLAS thread, 0.14 s without (0.42-1.3 s
+// against 0.15 s on two BLAS threads), and the factor is bit for bit the same, since the
+// loops write disjoint entries. The BLAS threads stay where they pay. Like the BLAS setting it is
 // process-wide (libgomp keeps one limit), and looked up at run time: without libgomp nothing
 // is changed.
 class ScopedSerialOpenMp {
@@ -219,7 +224,7 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
   std::optional<ScopedSerialOpenMp> serial_openmp;
   if (factor_ != nullptr) {
     blas_threads.emplace(BlasThreads());
-    serial_openmp.emplace(BlasThreads() == 1);
+    serial_openmp.emplace(true);
   }
   const int num_blocks = block_starts_.empty() ? n : static_cast<int>(block_starts_.size()) - 1;
   // The reuse policy counts work, not wall time, so that a solve is deterministic whatever the
@@ -272,7 +277,7 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
     factorization_flops_ = common_.fl;
     lnz_ = common_.lnz;
     blas_threads.emplace(BlasThreads());
-    serial_openmp.emplace(BlasThreads() == 1);
+    serial_openmp.emplace(true);
     if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
       std::fprintf(stderr, "cholmod: n %d nnz(upper) %zu lnz %.0f flops %.3g ordering %d analysis %.3f s\n", n,
                    row_indices_.size(), common_.lnz, common_.fl, factor_->ordering,
