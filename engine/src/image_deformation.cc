@@ -346,6 +346,11 @@ ImageDeformationResult DeformImage(const Image& photo, const ImageDeformationSet
   }
   std::optional<DeformationSetup> start_setup;  // the start's own copy: its thread reads only that
   if (!chains.empty()) {
+    // From the start the solve takes two or three steps, and the first moves the lines far
+    // enough that CG preconditioned with the previous factor fails (fisheye case: not
+    // converged after 4 iterations, 0.013 s, then the factorization anyway); factorizing
+    // directly gives the same steps.
+    deformation.solver.reuse_factorization = false;
     start_setup = deformation;
     deformation.initial_positions_provider = [&mesh, &start_setup, &chains, &result] {
       const auto start = Clock::now();

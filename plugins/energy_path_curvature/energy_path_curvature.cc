@@ -159,14 +159,16 @@ class PathCurvatureEnergy final : public EnergyBlock {
     if (!path) throw Error(kId, "no path in the selection");
     const int n = static_cast<int>(path->points.size());
     if (n < 3) throw Error(kId, "the path has " + std::to_string(n) + " points; a curvature needs at least 3");
-    const FaceIndices faces = context.reference->faces();
-    const Positions rest = context.reference->positions();
+    // The stencils and rest lengths read the reference mesh directly: a setup may hold many
+    // path constraints (20 straightened lines in the fisheye case), and copying the mesh's
+    // faces and positions for each was most of this set-up.
+    const Mesh& rest = *context.reference;
     // Drop repeated points (e.g. where two shortest paths join): they have no tangent. Each kept
     // point remembers its index in the path for its target.
     std::vector<PointStencil> points;
     std::vector<int> original;
     for (int i = 0; i < n; ++i) {
-      PointStencil stencil = constraint::MakeStencil(kId, faces, path->points[i], i, nullptr);
+      PointStencil stencil = constraint::MakeStencil(kId, rest, path->points[i], i, nullptr);
       if (!points.empty() && constraint::SameSurfacePoint(points.back(), stencil)) continue;
       points.push_back(stencil);
       original.push_back(i);

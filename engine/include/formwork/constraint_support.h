@@ -48,11 +48,17 @@ inline void CheckContext(const char* id, const EnergyContext& context, const cer
 
 /// Total area of the reference mesh, A_M in (3.18) and (3.10); throws if it is zero.
 inline double ReferenceArea(const char* id, const Mesh& mesh) {
-  const FaceIndices faces = mesh.faces();
-  const Positions p = mesh.positions();
+  // Straight from the half-edge structure: Mesh::faces() and positions() are copies, and a
+  // setup with many constraints asks this once per constraint.
+  const TriMesh& om = mesh.om();
   double area = 0;
-  for (int f = 0; f < faces.rows(); ++f) {
-    area += 0.5 * (p.row(faces(f, 1)) - p.row(faces(f, 0))).cross(p.row(faces(f, 2)) - p.row(faces(f, 0))).norm();
+  for (const auto fh : om.faces()) {
+    auto v = om.cfv_iter(fh);
+    const auto& a = om.point(*v);
+    const auto& b = om.point(*++v);
+    const auto& c = om.point(*++v);
+    const Eigen::Vector3d ab(b[0] - a[0], b[1] - a[1], b[2] - a[2]), ac(c[0] - a[0], c[1] - a[1], c[2] - a[2]);
+    area += 0.5 * ab.cross(ac).norm();
   }
   if (!(area > 0)) throw Error(id, "the reference mesh has no area");
   return area;
@@ -116,6 +122,12 @@ struct PointStencil {
     for (int k = 0; k < count; ++k) p += weight[k] * Eigen::Vector3d(positions + 3 * vertex[k]);
     return p;
   }
+  /// Position on the mesh's own (reference) points.
+  Eigen::Vector3d Position(const Mesh& mesh) const {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int k = 0; k < count; ++k) p += weight[k] * mesh.point(vertex[k]);
+    return p;
+  }
   Eigen::Vector3d Position(const Positions& positions) const {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     for (int k = 0; k < count; ++k) p += weight[k] * positions.row(vertex[k]).transpose();
@@ -123,31 +135,57 @@ struct PointStencil {
   }
 };
 
-/// Validates path point `index` (face in range, finite non-negative weights summing to 1
-/// within 1e-9) and returns its stencil, adding its vertices to `local`. Throws formwork::Error
-/// naming the point otherwise.
-inline PointStencil MakeStencil(const char* id, const FaceIndices& faces, const MeshPoint& point,
-                                int index, LocalVertices* local) {
-  const std::string where = "path point " + std::to_string(index);
-  if (point.face < 0 || point.face >= faces.rows()) {
-    throw Error(id, where + " has face " + std::to_string(point.face) + " outside [0, " +
-                        std::to_string(faces.rows()) + ")");
-  }
+namespace detail {
+
+// MakeStencil once the point's face is known to exist, with that face's three vertices.
+inline PointStencil StencilOnFace(const char* id, const std::array<int, 3>& corners, const MeshPoint& point,
+                                  int index, LocalVertices* local) {
   const Eigen::Vector3d& b = point.barycentric;
   if (!b.allFinite() || b.minCoeff() < 0 || std::abs(b.sum() - 1) > 1e-9) {
-    throw Error(id, where + " has barycentric coordinates (" + std::to_string(b[0]) + ", " +
-                        std::to_string(b[1]) + ", " + std::to_string(b[2]) +
+    throw Error(id, "path point " + std::to_string(index) + " has barycentric coordinates (" +
+                        std::to_string(b[0]) + ", " + std::to_string(b[1]) + ", " + std::to_string(b[2]) +
                         "): they must be non-negative and sum to 1");
   }
   PointStencil stencil;
   for (int k = 0; k < 3; ++k) {
     if (b[k] == 0) continue;
-    stencil.vertex[stencil.count] = faces(point.face, k);
+    stencil.vertex[stencil.count] = corners[k];
     stencil.weight[stencil.count] = b[k];
-    stencil.local[stencil.count] = local ? local->Add(faces(point.face, k)) : -1;
+    stencil.local[stencil.count] = local ? local->Add(corners[k]) : -1;
     ++stencil.count;
   }
   return stencil;
+}
+
+inline void CheckPointFace(const char* id, const MeshPoint& point, int index, int num_faces) {
+  if (point.face < 0 || point.face >= num_faces) {
+    throw Error(id, "path point " + std::to_string(index) + " has face " + std::to_string(point.face) +
+                        " outside [0, " + std::to_string(num_faces) + ")");
+  }
+}
+
+}  // namespace detail
+
+/// Validates path point `index` (face in range, finite non-negative weights summing to 1
+/// within 1e-9) and returns its stencil, adding its vertices to `local`. Throws formwork::Error
+/// naming the point otherwise.
+inline PointStencil MakeStencil(const char* id, const FaceIndices& faces, const MeshPoint& point,
+                                int index, LocalVertices* local) {
+  detail::CheckPointFace(id, point, index, static_cast<int>(faces.rows()));
+  return detail::StencilOnFace(id, {faces(point.face, 0), faces(point.face, 1), faces(point.face, 2)}, point,
+                               index, local);
+}
+
+/// The same on the mesh itself, for callers without a FaceIndices copy at hand (Mesh::faces()
+/// builds one from the half-edge structure on every call; the face's vertices are read from
+/// that structure here, in the same order).
+inline PointStencil MakeStencil(const char* id, const Mesh& mesh, const MeshPoint& point, int index,
+                                LocalVertices* local) {
+  detail::CheckPointFace(id, point, index, mesh.num_faces());
+  std::array<int, 3> corners{};
+  int k = 0;
+  for (const auto vh : mesh.om().fv_range(TriMesh::FaceHandle(point.face))) corners[k++] = vh.idx();
+  return detail::StencilOnFace(id, corners, point, index, local);
 }
 
 /// True if two stencils are the same surface point in every deformation (same vertices with
