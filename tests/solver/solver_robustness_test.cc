@@ -163,6 +163,23 @@ TEST(GaussNewton, RankDeficientNormalEquationsAreRegularizedAndReported) {
   EXPECT_TRUE(std::isfinite(x0) && std::isfinite(x1));
 }
 
+// The steps both fold tests below must take, with the fold refused by a cost function or by
+// SolverOptions::point_is_admissible: b starts at x = 1, a sits at 0, the anchor pulls b to -5.
+void ExpectTheStepsBackOffFromTheFold(const SolverSummary& summary, const double* b) {
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  ASSERT_GE(summary.iterations_report.size(), 3u);
+  // d = -3: alpha = 1 (b = -2) and 1/2 (b = -0.5) are refused, 1/4 (b = 0.25) is accepted,
+  // and step c) does not halve further since F(b = 0.625) > F(b = 0.25) = 28.125.
+  EXPECT_EQ(summary.iterations_report[1].step_size, 0.25);
+  EXPECT_EQ(summary.iterations_report[1].line_search_evaluations, 4);
+  EXPECT_NEAR(summary.iterations_report[1].cost, 28.125, 1e-12);
+  // From b = 0.25, d = -2.25: only alpha = 1/16 (b = 0.109375) stays on the valid side.
+  EXPECT_EQ(summary.iterations_report[2].step_size, 1.0 / 16);
+  EXPECT_GT(b[0], 0.0);  // never at (or through) the inverted configuration
+  EXPECT_LT(b[0], 1e-3);
+  EXPECT_NEAR(summary.final_cost, 26.0, 1e-5);
+}
+
 TEST(GaussNewton, InvertedSpringConfigurationIsNeverAccepted) {
   // a fixed at 0, b at (1, 0, 0), an oriented spring of rest length 1 (refusing b_x <= a_x, the
   // analogue of an inverted triangle) and an anchor pulling b towards (-5, 0, 0). Unrefused,
@@ -182,20 +199,9 @@ TEST(GaussNewton, InvertedSpringConfigurationIsNeverAccepted) {
   const SolverSummary summary = formwork::Solve(problem, options);
   std::printf("inverted: %s iterations=%d b=(%g %g %g) F=%.12g\n", summary.termination.c_str(),
               summary.iterations, b[0], b[1], b[2], summary.final_cost);
-  EXPECT_TRUE(summary.converged) << summary.termination;
-  ASSERT_GE(summary.iterations_report.size(), 3u);
-  // d = -3: alpha = 1 (b = -2) and 1/2 (b = -0.5) are refused, 1/4 (b = 0.25) is accepted,
-  // and step c) does not halve further since F(b = 0.625) > F(b = 0.25) = 28.125.
-  EXPECT_EQ(summary.iterations_report[1].step_size, 0.25);
-  EXPECT_EQ(summary.iterations_report[1].line_search_evaluations, 4);
-  EXPECT_NEAR(summary.iterations_report[1].cost, 28.125, 1e-12);
-  // From b = 0.25, d = -2.25: only alpha = 1/16 (b = 0.109375) stays on the valid side.
-  EXPECT_EQ(summary.iterations_report[2].step_size, 1.0 / 16);
-  EXPECT_GT(b[0], 0.0);  // never at (or through) the inverted configuration
-  EXPECT_LT(b[0], 1e-3);
+  ExpectTheStepsBackOffFromTheFold(summary, b);
   EXPECT_EQ(b[1], 0.0);
   EXPECT_EQ(b[2], 0.0);
-  EXPECT_NEAR(summary.final_cost, 26.0, 1e-5);
   EXPECT_NEAR(summary.final_cost, Energy(problem), 1e-12);
   EXPECT_EQ(a[0], 0.0);
 }
@@ -224,15 +230,7 @@ TEST(GaussNewton, PointIsAdmissibleRejectsTrialPointsLikeARefusingCostFunction) 
   const SolverSummary summary = formwork::Solve(problem, options);
   std::printf("admissible hook: %s iterations=%d b_x=%g F=%.12g asked=%d rejected=%d\n",
               summary.termination.c_str(), summary.iterations, b[0], summary.final_cost, asked, rejected);
-  EXPECT_TRUE(summary.converged) << summary.termination;
-  ASSERT_GE(summary.iterations_report.size(), 3u);
-  EXPECT_EQ(summary.iterations_report[1].step_size, 0.25);
-  EXPECT_EQ(summary.iterations_report[1].line_search_evaluations, 4);
-  EXPECT_NEAR(summary.iterations_report[1].cost, 28.125, 1e-12);
-  EXPECT_EQ(summary.iterations_report[2].step_size, 1.0 / 16);
-  EXPECT_GT(b[0], 0.0);
-  EXPECT_LT(b[0], 1e-3);
-  EXPECT_NEAR(summary.final_cost, 26.0, 1e-5);
+  ExpectTheStepsBackOffFromTheFold(summary, b);
   EXPECT_GT(rejected, 0);
   EXPECT_GT(asked, rejected);
 }
