@@ -353,6 +353,27 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
   return result;
 }
 
+bool CholmodNormalEquations::SolveFactorized(const double* rhs, double* solution) {
+  if (!have_factor_ || factor_ == nullptr) return false;
+  const size_t size = static_cast<size_t>(n_);
+  cholmod_dense b{};
+  b.nrow = size;
+  b.ncol = 1;
+  b.nzmax = size;
+  b.d = size;
+  b.x = const_cast<double*>(rhs);
+  b.xtype = CHOLMOD_REAL;
+  b.dtype = CHOLMOD_DOUBLE;
+  if (!cholmod_solve2(CHOLMOD_A, factor_, &b, nullptr, &solve_x_, nullptr, &solve_y_, &solve_e_,
+                      &common_)) {
+    return false;
+  }
+  const double* values = static_cast<const double*>(solve_x_->x);
+  if (!std::all_of(values, values + n_, [](double v) { return std::isfinite(v); })) return false;
+  std::copy(values, values + n_, solution);
+  return true;
+}
+
 int CholmodNormalEquations::BlasThreads() const {
   // OpenBLAS's idle worker threads keep polling (sched_yield) for a while after every
   // multi-threaded call, so with two cores each factorization leaves a core busy during the

@@ -74,6 +74,12 @@ class CholmodNormalEquations {
   /// and the iterates, do not depend on the machine's load.
   Result Solve(const double* values, const double* rhs, double* solution);
 
+  /// Solves with the factorization the last successful Solve computed (of its J^T J + lambda I)
+  /// for another right-hand side: two triangular solves, no factorization (used when that
+  /// matrix is a preconditioner). `rhs` and `solution` have n entries and may not alias. False,
+  /// `solution` unspecified, if there is no such factorization or the result is not finite.
+  bool SolveFactorized(const double* rhs, double* solution);
+
   int symbolic_factorizations() const { return symbolic_factorizations_; }
   int numeric_factorizations() const { return numeric_factorizations_; }
 
