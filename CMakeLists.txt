@@ -17,6 +17,7 @@ option(FORMWORK_BUILD_GUI "Build formwork-gui (Qt5 + VTK)" ON)
 option(FORMWORK_BUILD_PYTHON "Build the Python module" ON)
 option(FORMWORK_BUILD_TESTS "Build the tests" ON)
 option(FORMWORK_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(FORMWORK_USE_JEMALLOC "Link the formwork command-line tool with jemalloc (libjemalloc-dev)" ON)
 
 # Everything runs from the build tree: binaries in bin/, plugins in one folder.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

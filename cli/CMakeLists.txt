@@ -4,6 +4,12 @@ add_executable(formwork main.cc info_command.cc plugins_command.cc deform_comman
                         curvature_command.cc curvature_processing_command.cc image_command.cc
                         panel_command.cc run_command.cc output_files.cc)
 target_link_libraries(formwork PRIVATE formwork_engine CLI11::CLI11)
+# Set-up allocates and frees hundreds of thousands of small objects (a cost function per
+# residual block, Ceres' blocks): the fisheye image case spends about 0.1 s of CPU less with
+# jemalloc than with glibc's malloc.
+if(FORMWORK_USE_JEMALLOC)
+  target_link_libraries(formwork PRIVATE PkgConfig::JEMALLOC)
+endif()
 # `curvature --render/--histogram` and `panel` use the VTK plots when they are built (with the GUI).
 if(TARGET formwork_render)
   target_link_libraries(formwork PRIVATE formwork_render)

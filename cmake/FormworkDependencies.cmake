@@ -59,6 +59,12 @@ target_link_libraries(formwork_flann INTERFACE PkgConfig::LZ4)
 # libstb.so, found through its .pc file.
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
+# jemalloc, linked into the command-line tool only (FORMWORK_USE_JEMALLOC): a process-wide
+# allocator belongs to the executable, never to the engine library a host program loads.
+if(FORMWORK_USE_JEMALLOC)
+  pkg_check_modules(JEMALLOC REQUIRED IMPORTED_TARGET jemalloc)
+endif()
+
 # OpenSubdiv 3.5 (limit surfaces of subdivision cages, engine/src/subdivision_surface.cc only):
 # Debian's CMake config names a static libosdCPU.a that the package does not ship, so the header
 # folder and the shared libosdCPU are found directly.

@@ -13,6 +13,9 @@ packages=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   # CHOLMOD's supernodal factorization is about 2x faster with OpenBLAS than with ATLAS
   libopenblas0-pthread
+  # the command-line tool's allocator: building a problem allocates and frees every residual
+  # block's cost function, where glibc's malloc spends a tenth of an image solve's CPU
+  libjemalloc-dev
   # tests and benchmarks
   libgtest-dev libbenchmark-dev
   # GUI and headless rendering
