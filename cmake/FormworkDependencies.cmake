@@ -58,6 +58,8 @@ target_link_libraries(formwork_flann INTERFACE PkgConfig::LZ4)
 # stb's image reader and writer (PNG, JPEG): Debian ships the implementations compiled in
 # libstb.so, found through its .pc file.
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# libpng writes the PNGs (engine/src/png_encoder.cc): about 4x faster than stb's encoder.
+find_package(PNG REQUIRED)
 
 # jemalloc, linked into the command-line tool only (FORMWORK_USE_JEMALLOC): a process-wide
 # allocator belongs to the executable, never to the engine library a host program loads.

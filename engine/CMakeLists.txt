@@ -28,7 +28,7 @@ endif()
 target_link_libraries(formwork_engine
   PUBLIC Eigen3::Eigen OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json
          formwork_ceres_headers ${FORMWORK_CERES_SHARED_LIBRARY} spdlog::spdlog fmt::fmt
-  PRIVATE formwork_cholmod formwork_flann TBB::tbb PkgConfig::STB CGAL::CGAL formwork_opensubdiv
+  PRIVATE formwork_cholmod formwork_flann TBB::tbb PkgConfig::STB PNG::PNG CGAL::CGAL formwork_opensubdiv
           ${CMAKE_DL_LIBS})
 target_compile_definitions(formwork_engine PUBLIC _USE_MATH_DEFINES)
 # Shipped data files (resources/cost_sets, read by paneling_design.cc): found through

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   # engine
   libeigen3-dev libopenmesh-dev libcgal-dev libceres-dev libsuitesparse-dev
-  libflann-dev liblz4-dev libosd-dev libtbb-dev libstb-dev
+  libflann-dev liblz4-dev libosd-dev libtbb-dev libstb-dev libpng-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   # CHOLMOD's supernodal factorization is about 2x faster with OpenBLAS than with ATLAS
   libopenblas0-pthread

@@ -21,6 +21,7 @@
 
 #include "formwork/atomic_file.h"
 #include "formwork/error.h"
+#include "png_encoder.h"
 
 namespace formwork {
 
@@ -236,8 +237,8 @@ void WriteImage(const Image& image, const std::string& path, int jpeg_quality) {
   std::string encoded;
   int ok = 0;
   if (png) {
-    ok = stbi_write_png_to_func(AppendBytes, &encoded, image.width, image.height, image.channels,
-                                image.pixels.data(), image.width * image.channels);
+    encoded = EncodePng(image, path);
+    ok = 1;
   } else if (image.channels == 2 || image.channels == 4) {
     // JPEG has no alpha: drop it here rather than rely on the encoder's reading of the layout.
     const int colour = image.channels - 1;
