@@ -8,23 +8,18 @@
 // (default /tmp/formwork-image-bench, holding fisheye.png and fisheye.json). Plugins come from
 // the engine's default folders, as for the CLI.
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
 
 #include <cstdlib>
 #include <string>
 
+#include "process_cpu_time.h"
 #include "formwork/image.h"
 #include "formwork/image_deformation.h"
 #include "formwork/plugin_loader.h"
 
 namespace {
 
-double ProcessCpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
-         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
+using formwork::bench::ProcessCpuSeconds;
 
 struct FisheyeCase {
   formwork::Image photo;

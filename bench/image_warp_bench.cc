@@ -5,20 +5,15 @@
 // threads per render, which shared machines distort less than wall time.
 // Arguments: framing (0 keep size, 1 fit all, 2 crop valid), supersampling.
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
 
 #include <cmath>
 
+#include "process_cpu_time.h"
 #include "formwork/image_warp.h"
 
 namespace {
 
-double ProcessCpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
-         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
+using formwork::bench::ProcessCpuSeconds;
 
 struct Scene {
   formwork::Image photo;
