@@ -25,6 +25,8 @@ namespace {
 constexpr double kMinStartAreaRatio = 0.2;
 // Halvings of the displacement tried before giving up on the start.
 constexpr int kMaxStartHalvings = 4;
+// The largest diagonal shift (relative to the scaled model's unit diagonal) a start may need.
+constexpr double kMaxStartShift = 1e-10;
 // The largest path-curvature weight the model's line distances follow. A start needs its lines
 // straight to a small fraction of a pixel, which weight 10 gives with a wide margin (fisheye
 // case: 0.001 px RMS at the default 5); stiffer lines only make the normal equations
@@ -232,6 +234,24 @@ std::optional<Eigen::VectorXd> StraightLineModel::Minimize(int num_threads) cons
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> upper(n, n);
   upper.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates; rows sorted
   upper.makeCompressed();
+  // Symmetric diagonal scaling, D^-1/2 A D^-1/2 y = D^-1/2 b with z = D^-1/2 y. The unknowns'
+  // scales differ by twenty orders of magnitude: a line's angle and offset carry its whole
+  // kink weight, while a rigid motion of the photo is held only by k_pos times a vertex's
+  // share of the area. Unscaled, a fine mesh (34k vertices, curve edges of 5 px on the
+  // fisheye case) put that soft mode below the rounding of the stiff entries, CHOLMOD found
+  // the matrix indefinite, and the start was dropped (17 steps instead of 2). Scaled, its
+  // stiffness relative to the conformal entries is about 1e-10, well within double precision.
+  Eigen::VectorXd inverse_root(n);
+  for (int i = 0; i < n; ++i) {
+    const double d = upper.coeff(i, i);
+    inverse_root[i] = d > 0 ? 1.0 / std::sqrt(d) : 1.0;
+  }
+  for (int column = 0; column < n; ++column) {
+    for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(upper, column); it; ++it) {
+      it.valueRef() *= inverse_root[it.row()] * inverse_root[column];
+    }
+  }
+  rhs = rhs.cwiseProduct(inverse_root);
   const std::vector<int> starts(upper.outerIndexPtr(), upper.outerIndexPtr() + n + 1);
   const std::vector<int> rows(upper.innerIndexPtr(), upper.innerIndexPtr() + upper.nonZeros());
   // A single factorization of this pattern: no block starts, so CHOLMOD orders with AMD, whose
@@ -241,10 +261,12 @@ std::optional<Eigen::VectorXd> StraightLineModel::Minimize(int num_threads) cons
   cholmod.SetPattern(n, starts, rows);
   Eigen::VectorXd z(n);
   const internal::CholmodNormalEquations::Result result = cholmod.Solve(upper.valuePtr(), rhs.data(), z.data());
-  // A factorization that needed regularization solved another problem: its minimizer is no
-  // start (the regularization pulls every unknown towards 0, i.e. the rest shape).
-  if (!result.ok || result.regularization > 0 || !z.allFinite()) return std::nullopt;
-  return z;
+  // The scaled matrix has a unit diagonal. A shift of at most kMaxStartShift times it only
+  // moves the modes softer than that, the rigid motions that k_pos alone holds, and moves them
+  // towards the photo's position, where k_pos wants them anyway (the fine fisheye mesh needs
+  // 1e-12). A larger shift solved another problem: its minimizer is no start.
+  if (!result.ok || result.regularization > kMaxStartShift || !z.allFinite()) return std::nullopt;
+  return Eigen::VectorXd(z.cwiseProduct(inverse_root));
 }
 
 Positions StraightLineModel::PositionsAt(const Eigen::VectorXd& z, double scale) const {

@@ -60,11 +60,12 @@ std::vector<Eigen::Vector2d> ChainPoints(const Positions& p, const std::vector<i
 }
 
 double MinAreaRatio(const Mesh& mesh, const Positions& p) {
-  const Positions& rest = mesh.positions();
+  const Positions rest = mesh.positions();
+  const FaceIndices faces = mesh.faces();  // a copy per call: taken once, not per face
   double worst = std::numeric_limits<double>::infinity();
   for (int f = 0; f < mesh.num_faces(); ++f) {
     auto area = [&](const Positions& q) {
-      const int a = mesh.faces()(f, 0), b = mesh.faces()(f, 1), c = mesh.faces()(f, 2);
+      const int a = faces(f, 0), b = faces(f, 1), c = faces(f, 2);
       return (q(b, 0) - q(a, 0)) * (q(c, 1) - q(a, 1)) - (q(c, 0) - q(a, 0)) * (q(b, 1) - q(a, 1));
     };
     worst = std::min(worst, area(p) / area(rest));
@@ -179,6 +180,35 @@ TEST(StraightLineStart, PutsTheChainOnAStraightLineWithoutFolding) {
   EXPECT_LT(max_after, 0.1);
   EXPECT_GE(ratio, 0.2);
   EXPECT_TRUE((start->col(2).array() == image.mesh.positions().col(2).array()).all());
+}
+
+// The model's unknowns differ in scale by many orders of magnitude: a line's angle and offset
+// carry its whole kink weight (which grows as 1 / h^3 with the curve edge h), a rigid motion of
+// the photo is held only by k_pos. On fine meshes with weak positions that soft mode fell below
+// the rounding of the stiff entries and the unscaled normal equations were not positive
+// definite to CHOLMOD, so no start was returned (the fisheye case at 34k vertices: 17 steps
+// instead of 2). Scaled, the start exists and is as straight as on the coarse mesh.
+TEST(StraightLineStart, IsFoundOnAFineMeshWithWeakPositions) {
+  std::vector<Eigen::Vector2d> arc;
+  for (int i = 0; i <= 8; ++i) {
+    const double x = 30 + 140.0 * i / 8, t = (x - 100) / 70;
+    arc.emplace_back(x, 75 - 12.0 * (1 - t * t));
+  }
+  ImageMeshOptions options;
+  options.max_edge_px = 8;
+  options.curve_edge_px = 1.5;
+  const ImageMesh image = TriangulateImage(200, 150, {{arc, false}}, {}, options);
+  const std::vector<int>& chain = image.curve_vertices[0];
+  const std::optional<Positions> start =
+      StraightLineStart(image.mesh, PlanarSetup(1.0, 0.1, 1e-9), {{chain, 5.0}});
+  ASSERT_TRUE(start.has_value()) << image.mesh.num_vertices() << " vertices";
+  const auto [rms_after, max_after] = LineDeviation(ChainPoints(*start, chain));
+  const double ratio = MinAreaRatio(image.mesh, *start);
+  std::printf("%d vertices, chain of %zu: rms %.4f px, max %.4f px; smallest area ratio %.3f\n",
+              image.mesh.num_vertices(), chain.size(), rms_after, max_after, ratio);
+  EXPECT_LT(rms_after, 0.05);
+  EXPECT_LT(max_after, 0.1);
+  EXPECT_GE(ratio, 0.2);
 }
 
 // Straightening the arc drags its apex down through a vertex held just below it: the model's
