@@ -6,8 +6,10 @@
 # targets no solve can reach) per case and leaves the reports in $OUT.
 # Usage: bench/curvature_bench.sh BUILD_DIR [OUT_DIR]
 # SIGMA_TOLERANCE=0.001 in the environment adds the stopping rule on sigma to every case
-# ("solver": {"sigma_tolerance": ...}, CurvatureProcessingSpec::sigma_tolerance). Each case runs
-# under /usr/bin/time; its wall, user and system seconds go to $OUT/CASE.time.
+# ("solver": {"sigma_tolerance": ...}, CurvatureProcessingSpec::sigma_tolerance);
+# LINEAR_SOLVER=cholesky|sparsified_cg and CG_TOLERANCE=x set the solver's "linear_solver" and
+# "sparsified_cg_tolerance" (docs/constraints.md). Each case runs under /usr/bin/time; its wall,
+# user and system seconds go to $OUT/CASE.time.
 set -eu
 BUILD=${1:?usage: curvature_bench.sh BUILD_DIR [OUT_DIR]}
 OUT=${2:-$BUILD/curvature_bench}
@@ -19,8 +21,13 @@ mkdir -p "$OUT"
 # bunny00 stands on y = -0.493 (unit box): its base is the vertices below y = -0.47. The clamp
 # interval +-30 is about the 90th percentile of |kappa| on bunny00 (the thesis gives none).
 BASE='{"below_plane": {"point": [0, -0.47, 0], "normal": [0, 1, 0]}}'
+KEYS=''
+add_key() { KEYS="${KEYS:+$KEYS, }$1"; }
+if [ -n "${SIGMA_TOLERANCE:-}" ]; then add_key "\"sigma_tolerance\": $SIGMA_TOLERANCE"; fi
+if [ -n "${LINEAR_SOLVER:-}" ]; then add_key "\"linear_solver\": \"$LINEAR_SOLVER\""; fi
+if [ -n "${CG_TOLERANCE:-}" ]; then add_key "\"sparsified_cg_tolerance\": $CG_TOLERANCE"; fi
 SOLVER=''
-if [ -n "${SIGMA_TOLERANCE:-}" ]; then SOLVER=", \"solver\": {\"sigma_tolerance\": $SIGMA_TOLERANCE}"; fi
+if [ -n "$KEYS" ]; then SOLVER=", \"solver\": {$KEYS}"; fi
 cat > "$OUT/bunny_clamp.json" <<JSON
 {"fixed": [$BASE], "filters": [{"type": "clamp", "min": -30, "max": 30}]$SOLVER}
 JSON
@@ -49,11 +56,14 @@ import json, sys
 out = sys.argv[1]
 thesis = {"bunny_clamp": .821, "bunny_cross_scale": .963, "bunny_enhance": .721, "fandisk_clamp": None}
 print(f"{'case':<20} {'sigma':>7} {'thesis':>7} {'iter':>5} {'solves':>6} {'seconds':>8} {'user':>7} {'system':>7} "
-      f"{'frozen':>7}  iterations per solve")
+      f"{'frozen':>7} {'cg it':>6} {'exact':>5}  iterations per solve")
 for case, t in thesis.items():
     r = json.load(open(f"{out}/{case}.report.json"))
     wall, user, system = (float(v) for v in open(f"{out}/{case}.time").read().split()[-3:])
     rounds = " ".join(f"{x['iterations']}{'' if x['kept'] else '(discarded)'}" for x in r.get("rounds", []))
+    # conjugate-gradient iterations and exactly factorized steps, all solves (linear_solver)
+    cg = sum(sum(x.get("linear_iterations", [])) for x in r.get("rounds", []))
+    exact = sum(x.get("factorizations", 0) for x in r.get("rounds", []))
     print(f"{case:<20} {r['sigma']:7.3f} {t if t else '-':>7} {r['iterations']:5d} {r['solves']:6d} {wall:8.1f} "
-          f"{user:7.1f} {system:7.1f} {r['layers'][0].get('frozen', 0):7d}  {rounds}")
+          f"{user:7.1f} {system:7.1f} {r['layers'][0].get('frozen', 0):7d} {cg:6d} {exact:5d}  {rounds}")
 PY

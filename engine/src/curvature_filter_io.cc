@@ -11,6 +11,7 @@
 #include "formwork/curvature_filter.h"
 #include "formwork/error.h"
 #include "json_entry.h"
+#include "linear_solver_entry.h"
 
 namespace formwork {
 
@@ -141,8 +142,11 @@ CurvatureProcessingSpec ParseCurvatureProcessingSpec(const Json& document, const
   if (spec.layers.empty()) root.Fail("no targets: give 'filters' (a list, may be empty) or 'scales'");
   if (root.Has("solver")) {
     const Entry s = root.Child("solver");
-    s.RequireObject({"minimizer", "max_iterations", "function_tolerance", "reinitializations", "threads",
-                     "sigma_tolerance", "sigma_window"});
+    std::set<std::string> keys = {"minimizer",         "max_iterations", "function_tolerance", "reinitializations",
+                                  "threads",           "sigma_tolerance", "sigma_window"};
+    keys.insert(json_entry::LinearSolverKeys().begin(), json_entry::LinearSolverKeys().end());
+    s.RequireObject(keys);
+    json_entry::ParseLinearSolverKeys(s, spec.solver);
     if (s.Has("minimizer")) {
       const Entry e = s.Child("minimizer");
       const std::string name = e.String();

@@ -190,8 +190,16 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
   double start_sigma = 0, start_error = 0;  // of the current solve's iteration 0
   const std::function<bool(const IterationReport&)> user_callback = spec.solver.callback;
   std::vector<double> trace;
+  CurvatureSolveOutcome steps;  // the linear solves and time split of the current solve
   bool stalled = false;
   setup.solver.callback = [&](const IterationReport& report) {
+    if (report.iteration > 0) {
+      steps.linear_iterations.push_back(report.linear_iterations);
+      steps.factorizations += report.factorized ? 1 : 0;
+    }
+    steps.evaluate_seconds += report.evaluate_seconds;
+    steps.assemble_seconds += report.assemble_seconds;
+    steps.factor_seconds += report.factor_seconds;
     if (user_callback && !user_callback(report)) return false;
     const double error = curvature_error(report);
     if (trace.empty()) start_error = error;
@@ -212,6 +220,7 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
   result.solves = 0;
   for (int round = 0; round <= spec.reinitializations; ++round) {
     trace.clear();
+    steps = CurvatureSolveOutcome();
     stalled = false;
     start_sigma = round == 0 ? 0.0 : best;  // sigma of the input is 0 by (3.23)
     const auto round_start = std::chrono::steady_clock::now();
@@ -225,7 +234,7 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
     Mesh candidate = mesh;
     candidate.SetPositions(deformation.positions);
     const double sigma = score(candidate);
-    CurvatureSolveOutcome outcome;
+    CurvatureSolveOutcome outcome = std::move(steps);
     outcome.iterations = deformation.total_iterations;
     outcome.sigma = sigma;
     outcome.termination = deformation.summary.termination;
@@ -301,7 +310,12 @@ nlohmann::json CurvatureProcessingResult::ToJson() const {
                               {"seconds", r.seconds},
                               {"kept", r.kept},
                               {"termination", r.termination},
-                              {"sigma_trace", trace}});
+                              {"sigma_trace", trace},
+                              {"linear_iterations", r.linear_iterations},
+                              {"factorizations", r.factorizations},
+                              {"evaluate_seconds", r.evaluate_seconds},
+                              {"assemble_seconds", r.assemble_seconds},
+                              {"factor_seconds", r.factor_seconds}});
   }
   json["layers"] = nlohmann::json::array();
   for (const CurvatureLayerOutcome& o : layers) {

@@ -405,6 +405,9 @@ nlohmann::json DeformationResult::ToJson() const {
                                          {"evaluate_seconds", r.evaluate_seconds},
                                          {"assemble_seconds", r.assemble_seconds},
                                          {"factor_seconds", r.factor_seconds},
+                                         {"line_search_evaluations", r.line_search_evaluations},
+                                         {"linear_iterations", r.linear_iterations},
+                                         {"factorized", r.factorized},
                                          {"block_energies", energies}});
   }
   return json;

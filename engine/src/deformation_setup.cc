@@ -14,6 +14,7 @@
 #include "formwork/error.h"
 #include "formwork/selection.h"
 #include "json_entry.h"
+#include "linear_solver_entry.h"
 
 namespace formwork {
 
@@ -89,8 +90,10 @@ void json_entry::ParseSolverEntry(const Entry& entry, DeformationSetup& setup,
   std::set<std::string> keys = {"minimizer",          "max_iterations", "gradient_tolerance", "step_tolerance",
                                 "function_tolerance", "threads",        "reinitializations"};
   keys.insert(extra_keys.begin(), extra_keys.end());
+  keys.insert(LinearSolverKeys().begin(), LinearSolverKeys().end());
   entry.RequireObject(keys);
   SolverOptions& options = setup.solver;
+  ParseLinearSolverKeys(entry, options);
   if (entry.Has("minimizer")) {
     const Entry e = entry.Child("minimizer");
     const std::string name = e.String();

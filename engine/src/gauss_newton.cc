@@ -9,11 +9,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "cholmod_normal_equations.h"
 #include "residual_evaluator.h"
 #include "solver_internal.h"
+#include "sparsified_cg_normal_equations.h"
 
 namespace formwork {
 namespace internal {
@@ -38,7 +40,8 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
   CholmodNormalEquations normal_equations(options.num_threads);
   CholmodNormalEquations::Reuse reuse;
   const char* reuse_override = std::getenv("FORMWORK_FACTORIZATION_REUSE");
-  reuse.enabled = options.reuse_factorization &&
+  const bool sparsified_cg = options.linear_solver == SolverOptions::LinearSolver::kSparsifiedCg;
+  reuse.enabled = options.reuse_factorization && !sparsified_cg &&
                   !(reuse_override != nullptr && std::string(reuse_override) == "0");
   reuse.tolerance = options.linear_tolerance;
   if (const char* tolerance = std::getenv("FORMWORK_LINEAR_TOLERANCE")) {
@@ -49,6 +52,15 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
   normal_equations.SetReuse(reuse);
   normal_equations.SetPattern(evaluator.num_columns(), evaluator.column_starts(),
                               evaluator.row_indices(), evaluator.block_starts());
+  // The inexact solve, and its preconditioner's pattern: the face energies' block pairs. The
+  // exact factorization above is then only the fallback, analysed if a step first needs it.
+  std::optional<SparsifiedCgNormalEquations> inexact;
+  if (sparsified_cg) {
+    inexact.emplace(options.sparsified_cg_tolerance, options.sparsified_cg_max_iterations,
+                    options.num_threads);
+    inexact->SetPattern(evaluator.num_columns(), evaluator.column_starts(), evaluator.row_indices(),
+                        evaluator.block_starts(), NarrowStencilBlockPairs(problem, free));
+  }
 
   std::vector<double> x;  // the last accepted iterate (ambient coordinates)
   free.Save(&x);
@@ -104,6 +116,7 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
     std::vector<double> rhs(static_cast<size_t>(free.tangent_size()));
     std::vector<double> step(rhs.size());
     double pending_assemble = equations.assemble_seconds;  // forming this step's J^T J
+    bool exact_next = false;  // the next step is solved exactly (see the line search)
     for (int k = 1;; ++k) {
       // 2.45, before solving: the objective is too shallow to go on.
       const double max_gradient = MaxAbs(gradient);
@@ -120,48 +133,76 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
       for (size_t i = 0; i < rhs.size(); ++i) rhs[i] = -gradient[i];
       iteration.assemble_seconds = pending_assemble + SecondsSince(start);
 
-      const CholmodNormalEquations::Result solved =
-          normal_equations.Solve(equations.jtj.data(), rhs.data(), step.data());
-      iteration.factor_seconds = solved.factor_seconds;
-      iteration.regularization = solved.regularization;
-      iteration.linear_iterations = solved.cg_iterations;
-      iteration.factorized = solved.factorized;
-      if (!solved.ok) return finish(false, "failed: " + solved.error);
-
-      // Line search, 2.2.3 item 5. Only F is evaluated here, no Jacobian.
-      start = Clock::now();
-      const double x_norm = EuclideanNorm(x);
-      const double d_norm = EuclideanNorm(step);
-      const double negligible = options.step_tolerance * (x_norm + options.step_tolerance);
-      auto trial_energy = [&](double alpha) {
-        ++iteration.line_search_evaluations;
-        if (!free.LoadStep(x, alpha, step)) return kInfinity;
-        if (admissible && !admissible()) return kInfinity;
-        return evaluator.Energy();
-      };
-      double alpha = 1.0;  // a)
-      double trial = trial_energy(alpha);
-      // b) only accept an alpha that does not make F worse; +inf (rejected point) never passes.
-      while (trial > energy) {
-        alpha *= 0.5;
-        // 2.46: the step is too small to change x but still no better point: converged.
-        if (alpha * d_norm <= negligible) {
-          iteration.evaluate_seconds = SecondsSince(start);
-          return finish(true, "step");
-        }
-        trial = trial_energy(alpha);
-      }
-      // c) F along the line is often locally quadratic: keep halving while that still lowers F.
-      // The extra stop when alpha/2 would not change x keeps c) finite on a flat line.
+      // An inexact step (LinearSolver::kSparsifiedCg) is only trusted to descend, not to be the
+      // Gauss-Newton step: when its line search finds no better point (2.46) the step is solved
+      // again exactly before the solve stops, and 2.47 is tested only after exact steps.
+      bool solved_inexactly = false;
+      double alpha = 1.0;
+      double trial = kInfinity;
+      double d_norm = 0.0;
       for (;;) {
-        const double half = 0.5 * alpha;
-        if (half * d_norm <= negligible) break;
-        const double half_trial = trial_energy(half);
-        if (!(trial > half_trial)) break;
-        alpha = half;
-        trial = half_trial;
+        if (inexact && !exact_next) {
+          const SparsifiedCgNormalEquations::Result cg =
+              inexact->Solve(equations.jtj.data(), rhs.data(), step.data());
+          iteration.factor_seconds += cg.seconds;
+          iteration.linear_iterations += cg.iterations;
+          solved_inexactly = cg.converged;
+        }
+        exact_next = false;
+        if (!solved_inexactly) {
+          const CholmodNormalEquations::Result solved =
+              normal_equations.Solve(equations.jtj.data(), rhs.data(), step.data());
+          iteration.factor_seconds += solved.factor_seconds;
+          iteration.regularization = solved.regularization;
+          iteration.linear_iterations += solved.cg_iterations;
+          iteration.factorized = solved.factorized;
+          if (!solved.ok) return finish(false, "failed: " + solved.error);
+        }
+
+        // Line search, 2.2.3 item 5. Only F is evaluated here, no Jacobian.
+        start = Clock::now();
+        const double x_norm = EuclideanNorm(x);
+        d_norm = EuclideanNorm(step);
+        const double negligible = options.step_tolerance * (x_norm + options.step_tolerance);
+        auto trial_energy = [&](double a) {
+          ++iteration.line_search_evaluations;
+          if (!free.LoadStep(x, a, step)) return kInfinity;
+          if (admissible && !admissible()) return kInfinity;
+          return evaluator.Energy();
+        };
+        alpha = 1.0;  // a)
+        trial = trial_energy(alpha);
+        // b) only accept an alpha that does not make F worse; +inf (rejected point) never passes.
+        bool no_descent = false;
+        while (trial > energy) {
+          alpha *= 0.5;
+          // 2.46: the step is too small to change x but still no better point: converged.
+          if (alpha * d_norm <= negligible) {
+            no_descent = true;
+            break;
+          }
+          trial = trial_energy(alpha);
+        }
+        if (no_descent) {
+          iteration.evaluate_seconds += SecondsSince(start);
+          if (!solved_inexactly) return finish(true, "step");
+          solved_inexactly = false;
+          exact_next = true;  // the same step again, solved exactly
+          continue;
+        }
+        // c) F along the line is often locally quadratic: keep halving while that still lowers
+        // F. The extra stop when alpha/2 would not change x keeps c) finite on a flat line.
+        for (;;) {
+          const double half = 0.5 * alpha;
+          if (half * d_norm <= negligible) break;
+          const double half_trial = trial_energy(half);
+          if (!(trial > half_trial)) break;
+          alpha = half;
+          trial = half_trial;
+        }
+        break;
       }
-      iteration.evaluate_seconds = SecondsSince(start);
+      iteration.evaluate_seconds += SecondsSince(start);
 
       // Accept x + alpha d, and evaluate J there for the next iteration (and this report).
       if (!free.LoadStep(x, alpha, step)) return finish(false, "failed: the step is not finite");
@@ -187,9 +228,11 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
       summary.iterations = k;
       if (!report(std::move(iteration))) return finish(false, "cancelled");
 
-      // 2.47, after the line search: no significant improvement.
+      // 2.47, after the line search: no significant improvement. After an inexact step that
+      // may be the step's fault, not the minimum's: the next step is solved exactly and decides.
       if (std::abs(energy - previous_energy) <= options.function_tolerance * previous_energy) {
-        return finish(true, "function");
+        if (!solved_inexactly) return finish(true, "function");
+        exact_next = true;
       }
     }
   } catch (...) {

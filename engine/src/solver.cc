@@ -220,6 +220,14 @@ void ValidateSolverOptions(const SolverOptions& options) {
     throw Error("SolverOptions.max_linear_iterations",
                 "must be >= 1, got " + std::to_string(options.max_linear_iterations));
   }
+  if (!(options.sparsified_cg_tolerance > 0.0 && options.sparsified_cg_tolerance < 1.0)) {
+    throw Error("SolverOptions.sparsified_cg_tolerance",
+                "must be in (0, 1), got " + fmt::format("{}", options.sparsified_cg_tolerance));
+  }
+  if (options.sparsified_cg_max_iterations < 1) {
+    throw Error("SolverOptions.sparsified_cg_max_iterations",
+                "must be >= 1, got " + std::to_string(options.sparsified_cg_max_iterations));
+  }
 }
 
 SolverSummary Solve(ceres::Problem& problem, const SolverOptions& options,

@@ -127,6 +127,29 @@ const std::vector<Attribute>& Attributes() {
                                 "Relative residual of the conjugate-gradient step solves; in (0, 1)."),
       FORMWORK_INT_ATTRIBUTE(max_linear_iterations,
                              "Conjugate-gradient iterations per step before factorizing; int >= 1."),
+      Attribute{"linear_solver",
+                "Gauss-Newton's step: \"cholesky\" (one factorization of J^T J per step) or "
+                "\"sparsified_cg\" (conjugate gradients preconditioned by the factor of J^T J "
+                "sparsified to the vertex pairs that share a face; for wide-stencil energies).",
+                [](const SolverOptions& o) -> py::object {
+                  return py::str(o.linear_solver == SolverOptions::LinearSolver::kCholesky ? "cholesky"
+                                                                                          : "sparsified_cg");
+                },
+                [](SolverOptions& o, const py::handle& v) {
+                  const std::string name = py::isinstance<py::str>(v) ? v.cast<std::string>() : "";
+                  if (name == "cholesky") {
+                    o.linear_solver = SolverOptions::LinearSolver::kCholesky;
+                  } else if (name == "sparsified_cg") {
+                    o.linear_solver = SolverOptions::LinearSolver::kSparsifiedCg;
+                  } else {
+                    throw Error(Field("linear_solver"), "expected \"cholesky\" or \"sparsified_cg\", got " +
+                                                            py::repr(v).cast<std::string>());
+                  }
+                }},
+      FORMWORK_DOUBLE_ATTRIBUTE(sparsified_cg_tolerance,
+                                "Relative residual of the sparsified_cg step solves; in (0, 1)."),
+      FORMWORK_INT_ATTRIBUTE(sparsified_cg_max_iterations,
+                             "sparsified_cg iterations per step before solving it exactly; int >= 1."),
       FORMWORK_INT_ATTRIBUTE(num_threads,
                              "Threads for residual and Jacobian evaluation (and OpenBLAS under "
                              "CHOLMOD); int >= 1."),

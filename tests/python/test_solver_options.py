@@ -10,7 +10,8 @@ import pytest
 import formwork
 
 FIELDS = ["minimizer", "max_iterations", "gradient_tolerance", "step_tolerance", "function_tolerance",
-          "reuse_factorization", "linear_tolerance", "max_linear_iterations", "num_threads"]
+          "reuse_factorization", "linear_tolerance", "max_linear_iterations", "linear_solver",
+          "sparsified_cg_tolerance", "sparsified_cg_max_iterations", "num_threads"]
 
 
 def equator_setup(factor, **solver):
@@ -28,7 +29,8 @@ def test_defaults_are_the_cpp_defaults():
     assert options.to_dict() == {
         "minimizer": "gauss_newton", "max_iterations": 50, "gradient_tolerance": 1e-10,
         "step_tolerance": 1e-12, "function_tolerance": 1e-12, "reuse_factorization": True,
-        "linear_tolerance": 1e-3, "max_linear_iterations": 20, "num_threads": 2}
+        "linear_tolerance": 1e-3, "max_linear_iterations": 20, "linear_solver": "cholesky",
+        "sparsified_cg_tolerance": 1e-2, "sparsified_cg_max_iterations": 50, "num_threads": 2}
     deformation = formwork.SolverOptions.for_deformation()
     assert deformation.function_tolerance == 1e-7
     assert deformation != options
@@ -41,10 +43,12 @@ def test_fields_are_set_by_keyword_and_by_attribute():
     options.num_threads = 1
     options.reuse_factorization = False
     options.gradient_tolerance = 1e-8
+    options.linear_solver = "sparsified_cg"
     assert options.to_dict() == {
         "minimizer": "levenberg_marquardt", "max_iterations": 7, "gradient_tolerance": 1e-8,
         "step_tolerance": 1e-12, "function_tolerance": 0.0, "reuse_factorization": False,
-        "linear_tolerance": 1e-3, "max_linear_iterations": 20, "num_threads": 1}
+        "linear_tolerance": 1e-3, "max_linear_iterations": 20, "linear_solver": "sparsified_cg",
+        "sparsified_cg_tolerance": 1e-2, "sparsified_cg_max_iterations": 50, "num_threads": 1}
     assert type(options.function_tolerance) is float and type(options.max_iterations) is int
     assert "minimizer='levenberg_marquardt'" in repr(options) and "max_iterations=7" in repr(options)
     assert pickle.loads(pickle.dumps(options)) == options
@@ -65,6 +69,9 @@ def test_fields_are_set_by_keyword_and_by_attribute():
     ("function_tolerance", False, "expected a number, got bool False"),
     ("function_tolerance", "1e-3", "expected a number, got str '1e-3'"),
     ("linear_tolerance", 1.0, r"must be in \(0, 1\), got 1"),
+    ("sparsified_cg_tolerance", 0.0, r"must be in \(0, 1\), got 0"),
+    ("sparsified_cg_max_iterations", 0, "must be >= 1, got 0"),
+    ("linear_solver", "lu", "expected \"cholesky\" or \"sparsified_cg\", got 'lu'"),
     ("reuse_factorization", 1, "expected True or False, got int 1"),
     ("minimizer", "newton", "expected \"gauss_newton\" or \"levenberg_marquardt\", got 'newton'"),
     ("minimizer", 0, "expected \"gauss_newton\" or \"levenberg_marquardt\", got 0"),

@@ -64,6 +64,13 @@ struct CurvatureSolveOutcome {
   /// energy as the stopping rule reads it (CurvatureProcessingSpec::sigma_tolerance): exact in
   /// the first solve; in later ones it starts at the previous solve's sigma and is an estimate.
   std::vector<double> sigma_trace;
+  /// Per Gauss-Newton step (iteration 1 first): the CG iterations of its linear solve
+  /// (IterationReport::linear_iterations), and how many steps factorized J^T J exactly.
+  std::vector<int> linear_iterations;
+  int factorizations = 0;
+  /// Wall seconds of the solve's steps: residuals and Jacobians (line search included),
+  /// assembly of J^T J, and the linear solves (IterationReport's split, summed).
+  double evaluate_seconds = 0, assemble_seconds = 0, factor_seconds = 0;
 };
 
 struct CurvatureProcessingResult {

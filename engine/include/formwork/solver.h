@@ -49,7 +49,9 @@ struct IterationReport {
   /// Gauss-Newton only: how many trial points the line search evaluated for this step.
   int line_search_evaluations = 0;
   /// Gauss-Newton only: conjugate-gradient iterations of this step's linear solve when the
-  /// last factorization was reused (SolverOptions::reuse_factorization); 0 for a direct solve.
+  /// last factorization was reused (SolverOptions::reuse_factorization) or with
+  /// LinearSolver::kSparsifiedCg (counted also when CG gave up and the step was factorized);
+  /// 0 for a direct solve.
   int linear_iterations = 0;
   /// Gauss-Newton only: whether this step did a numeric factorization of its own J^T J.
   bool factorized = false;
@@ -95,6 +97,27 @@ struct SolverOptions {
   /// exact steps to 6 digits); 1e-6 needed as many CG iterations as a factorization costs.
   double linear_tolerance = 1e-3;
   int max_linear_iterations = 20;  ///< >= 1
+
+  /// Gauss-Newton: how each step's normal equations (J^T J) d = -J^T f are solved.
+  enum class LinearSolver {
+    /// Exactly, by one CHOLMOD factorization of J^T J per step (or the reuse above).
+    kCholesky,
+    /// Inexactly: conjugate gradients on J^T J to the relative residual
+    /// `sparsified_cg_tolerance`, preconditioned by the Cholesky factor of J^T J sparsified to
+    /// the block pairs that share a residual block of at most 3 parameter blocks (vertices of
+    /// one face, in a problem of face energies), each dropped off-diagonal block C moved onto
+    /// the two diagonal blocks as ||C||_2 I, which keeps the preconditioner positive definite
+    /// and above J^T J. For wide-stencil energies (the principal-curvature energy couples two
+    /// rings in J^T J) that factor has far less fill. The step is still a descent direction,
+    /// and the line search and stopping rules are unchanged. A step whose CG does not reach
+    /// the tolerance within `sparsified_cg_max_iterations` is solved exactly instead
+    /// (IterationReport::factorized). Factorization reuse does not apply.
+    kSparsifiedCg,
+  };
+  LinearSolver linear_solver = LinearSolver::kCholesky;
+  /// In (0, 1): the relative residual |J^T J d + J^T f| <= tolerance |J^T f| of kSparsifiedCg.
+  double sparsified_cg_tolerance = 1e-2;
+  int sparsified_cg_max_iterations = 50;  ///< >= 1
 
   /// Threads for residual and Jacobian evaluation (Gauss-Newton's own evaluator, or Ceres for
   /// Levenberg-Marquardt), and for the BLAS under CHOLMOD's factorization when it is OpenBLAS.
@@ -150,7 +173,8 @@ struct SolverSummary {
 
 /// Throws formwork::Error naming the field ("SolverOptions.max_iterations") and the value if
 /// `options` are invalid: max_iterations < 0, num_threads < 1, a tolerance of 2.45-2.47 not
-/// finite or < 0, linear_tolerance outside (0, 1), max_linear_iterations < 1. Solve() checks
+/// finite or < 0, linear_tolerance or sparsified_cg_tolerance outside (0, 1),
+/// max_linear_iterations or sparsified_cg_max_iterations < 1. Solve() checks
 /// the same; this lets callers refuse options before building a problem.
 void ValidateSolverOptions(const SolverOptions& options);
 
