@@ -176,14 +176,10 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
   block_starts_ = block_column;
   block_starts_.push_back(num_columns_);
 
-  // Residual blocks and, per free block, the free blocks it meets in some residual block
-  // with a column <= its own: the block rows of its column of the upper triangle.
+  // Residual blocks, and the references to their parameter blocks.
   problem.GetResidualBlocks(&ids_);
   blocks_.reserve(ids_.size());
-  std::vector<std::vector<int>> row_blocks(free_blocks.size());
-  for (int k = 0; k < num_free; ++k) row_blocks[k].push_back(k);  // the diagonal, always
   std::vector<double*> block_parameters;
-  std::vector<int> block_free;
   for (ceres::ResidualBlockId id : ids_) {
     Block block;
     block.cost = problem.GetCostFunctionForResidualBlock(id);
@@ -192,7 +188,6 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
     problem.GetParameterBlocksForResidualBlock(id, &block_parameters);
     block.first_parameter = static_cast<int>(parameters_.size());
     block.num_parameters = static_cast<int>(block_parameters.size());
-    block_free.clear();
     int tangent_total = 0;
     // The cost function's sizes are the blocks' (Ceres checks that when the block is added),
     // and reading them avoids a lookup in the problem's parameter map per parameter.
@@ -212,36 +207,74 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
         ref.tangent_size = block_tangent[found->second];
         ref.column = block_column[found->second];
         tangent_total += ref.tangent_size;
-        block_free.push_back(found->second);
       }
       parameters_.push_back(ref);
-    }
-    for (size_t i = 0; i < block_free.size(); ++i) {
-      for (size_t j = 0; j < block_free.size(); ++j) {
-        if (block_column[block_free[i]] <= block_column[block_free[j]]) {
-          row_blocks[block_free[j]].push_back(block_free[i]);
-        }
-      }
     }
     block.first_offset = -1;  // filled below, once the pattern is known
     block.work = block.num_residuals * (1.0 + tangent_total) + 0.5 * tangent_total * tangent_total;
     blocks_.push_back(block);
   }
 
+  // Per free block, the free blocks it meets in some residual block with a column <= its own
+  // (itself included): the block rows of its column of the upper triangle. One flat array in
+  // compressed form, counted first and then filled (a vector per block cost a third of the
+  // set-up in allocations), then sorted and made unique within each block's range.
+  auto free_refs = [&](const Block& block, auto&& visit) {
+    const ParameterRef* refs = &parameters_[static_cast<size_t>(block.first_parameter)];
+    for (int i = 0; i < block.num_parameters; ++i) {
+      if (refs[i].free_index < 0) continue;
+      for (int j = 0; j < block.num_parameters; ++j) {
+        if (refs[j].free_index < 0 || refs[i].column > refs[j].column) continue;
+        visit(refs[i].free_index, refs[j].free_index);  // row block, column block
+      }
+    }
+  };
+  std::vector<int> row_block_begin(static_cast<size_t>(num_free) + 1, 0);
+  for (int k = 0; k < num_free; ++k) row_block_begin[k + 1] = 1;  // the diagonal, always
+  for (const Block& block : blocks_) {
+    free_refs(block, [&](int, int column_block) { ++row_block_begin[column_block + 1]; });
+  }
+  for (int k = 0; k < num_free; ++k) row_block_begin[k + 1] += row_block_begin[k];
+  std::vector<int> row_blocks(static_cast<size_t>(row_block_begin[num_free]));
+  {
+    std::vector<int> fill(row_block_begin.begin(), row_block_begin.end() - 1);
+    for (int k = 0; k < num_free; ++k) row_blocks[fill[k]++] = k;
+    for (const Block& block : blocks_) {
+      free_refs(block, [&](int row_block, int column_block) {
+        row_blocks[fill[column_block]++] = row_block;
+      });
+    }
+  }
+  // Compacted in place: block k's distinct row blocks, in column order, are
+  // row_blocks[row_start[k], row_start[k + 1]).
+  std::vector<int> row_start(static_cast<size_t>(num_free) + 1, 0);
+  {
+    int write = 0;
+    for (int k = 0; k < num_free; ++k) {
+      const auto first = row_blocks.begin() + row_block_begin[k];
+      const auto last = row_blocks.begin() + row_block_begin[k + 1];
+      std::sort(first, last, [&](int a, int b) {
+        return block_column[a] < block_column[b] || (block_column[a] == block_column[b] && a < b);
+      });
+      const auto unique_end = std::unique(first, last);
+      row_start[k] = write;
+      write = static_cast<int>(std::copy(first, unique_end, row_blocks.begin() + write) -
+                               row_blocks.begin());
+    }
+    row_start[num_free] = write;
+    row_blocks.resize(static_cast<size_t>(write));
+  }
+
   // The scalar pattern: column c of free block k holds, for each of its row blocks a (in
   // column order), the rows of a; for a = k only the rows up to c (upper triangle).
-  std::vector<std::vector<int>> row_block_starts(free_blocks.size());  // offset within column
+  // row_height[e] is the offset, within each column of block k, of row block row_blocks[e].
+  std::vector<int> row_height(row_blocks.size());
   column_starts_.assign(static_cast<size_t>(num_columns_) + 1, 0);
   for (int k = 0; k < num_free; ++k) {
-    std::vector<int>& rows = row_blocks[k];
-    std::sort(rows.begin(), rows.end(),
-              [&](int a, int b) { return block_column[a] < block_column[b]; });
-    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
     int height = 0;
-    row_block_starts[k].reserve(rows.size());
-    for (int a : rows) {
-      row_block_starts[k].push_back(height);
-      if (a != k) height += block_tangent[a];
+    for (int e = row_start[k]; e < row_start[k + 1]; ++e) {
+      row_height[e] = height;
+      if (row_blocks[e] != k) height += block_tangent[row_blocks[e]];
     }
     // Column q (0-based within the block) has `height` off-diagonal rows plus q + 1.
     for (int q = 0; q < block_tangent[k]; ++q) {
@@ -253,7 +286,8 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
   for (int k = 0; k < num_free; ++k) {
     for (int q = 0; q < block_tangent[k]; ++q) {
       int position = column_starts_[block_column[k] + q];
-      for (int a : row_blocks[k]) {
+      for (int e = row_start[k]; e < row_start[k + 1]; ++e) {
+        const int a = row_blocks[e];
         const int height = a == k ? q + 1 : block_tangent[a];
         for (int p = 0; p < height; ++p) row_indices_[position++] = block_column[a] + p;
       }
@@ -261,30 +295,59 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
   }
 
   // Where each (a <= b) pair of a residual block's free parameters lands: for each column q
-  // of the later block, the position of the earlier block's first row.
-  auto position_of = [&](int row_block, int column_block, int q) {
-    const std::vector<int>& rows = row_blocks[column_block];
-    const auto it = std::lower_bound(rows.begin(), rows.end(), row_block, [&](int a, int b) {
-      return block_column[a] < block_column[b];
-    });
-    return column_starts_[block_column[column_block] + q] +
-           row_block_starts[column_block][static_cast<size_t>(it - rows.begin())];
-  };
+  // of the later block, the position of the earlier block's first row. Each block's share of
+  // pair_offsets_ is sized first, so the blocks can then be filled on several threads (the
+  // fill is a search per pair, a few hundred thousand of them on a 37k-vertex mesh).
+  int num_offsets = 0;
   for (Block& block : blocks_) {
-    block.first_offset = static_cast<int>(pair_offsets_.size());
+    block.first_offset = num_offsets;
     const ParameterRef* refs = &parameters_[static_cast<size_t>(block.first_parameter)];
     for (int i = 0; i < block.num_parameters; ++i) {
       if (refs[i].free_index < 0) continue;
       for (int j = i; j < block.num_parameters; ++j) {
         if (refs[j].free_index < 0) continue;
-        const bool i_first = refs[i].column <= refs[j].column;
-        const ParameterRef& row = i_first ? refs[i] : refs[j];
-        const ParameterRef& column = i_first ? refs[j] : refs[i];
-        for (int q = 0; q < column.tangent_size; ++q) {
-          pair_offsets_.push_back(position_of(row.free_index, column.free_index, q));
+        num_offsets += refs[i].column <= refs[j].column ? refs[j].tangent_size : refs[i].tangent_size;
+      }
+    }
+  }
+  pair_offsets_.resize(static_cast<size_t>(num_offsets));
+  auto fill_offsets = [&](size_t begin, size_t end) {
+    for (size_t b = begin; b < end; ++b) {
+      const Block& block = blocks_[b];
+      int* out = pair_offsets_.data() + block.first_offset;
+      const ParameterRef* refs = &parameters_[static_cast<size_t>(block.first_parameter)];
+      for (int i = 0; i < block.num_parameters; ++i) {
+        if (refs[i].free_index < 0) continue;
+        for (int j = i; j < block.num_parameters; ++j) {
+          if (refs[j].free_index < 0) continue;
+          const bool i_first = refs[i].column <= refs[j].column;
+          const ParameterRef& row = i_first ? refs[i] : refs[j];
+          const ParameterRef& column = i_first ? refs[j] : refs[i];
+          const int k = column.free_index;
+          const auto first = row_blocks.begin() + row_start[k];
+          const auto last = row_blocks.begin() + row_start[k + 1];
+          const auto it = std::lower_bound(first, last, row.free_index, [&](int a, int r) {
+            return block_column[a] < block_column[r] || (block_column[a] == block_column[r] && a < r);
+          });
+          const int height = row_height[static_cast<size_t>(it - row_blocks.begin())];
+          for (int q = 0; q < column.tangent_size; ++q) {
+            *out++ = column_starts_[column.column + q] + height;
+          }
         }
       }
     }
+  };
+  {
+    const size_t helpers = static_cast<size_t>(
+        std::max(0, std::min(num_threads, static_cast<int>(blocks_.size()) / 10000 + 1) - 1));
+    const size_t parts = helpers + 1;
+    std::vector<std::thread> threads;
+    threads.reserve(helpers);
+    for (size_t t = 1; t < parts; ++t) {
+      threads.emplace_back(fill_offsets, blocks_.size() * t / parts, blocks_.size() * (t + 1) / parts);
+    }
+    fill_offsets(0, blocks_.size() / parts);
+    for (std::thread& thread : threads) thread.join();
   }
 
   // Contiguous ranges of about equal work, one per thread.
