@@ -109,6 +109,24 @@ CholmodNormalEquations::~CholmodNormalEquations() {
   if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
   cholmod_finish(&common_);
 }
+bool CholmodNormalEquations::CannotConverge(int iterations, double relative_residual,
+                                            int max_iterations) const {
+  // A failed CG costs as much as the factorization that follows it (bunny00's drag: 6
+  // iterations, 0.13-0.2 s; the 150k-vertex Loop bunny: 11 iterations, 1.2-4.8 s against a
+  // 1.5-1.9 s factorization), and the failures come on the first, large Gauss-Newton steps,
+  // where the residual stalls after two or three iterations. So CG gives up once the mean
+  // contraction per iteration so far, kept up for the rest of the budget, would still leave
+  // the residual kHopelessFactor times above the tolerance. CG's convergence speeds up as it
+  // goes rather than slowing down, so the projection errs on the side of hope. On bunny00's
+  // drag (30 steps) the attempts that converged were never projected above 3.1 times the
+  // tolerance, the failed ones at 34 and 60 times by their second or third iteration.
+  constexpr double kHopelessFactor = 10.0;
+  if (iterations < 2 || iterations >= max_iterations) return false;
+  const double rate = std::pow(relative_residual, 1.0 / iterations);
+  const double projected = relative_residual * std::pow(rate, max_iterations - iterations);
+  return projected > kHopelessFactor * reuse_.tolerance;
+}
+
 
 void CholmodNormalEquations::SetPattern(int n, const std::vector<int>& column_starts,
                                         const std::vector<int>& row_indices,
@@ -465,3 +483,4 @@ bool CholmodNormalEquations::SolveByReuse(const double* values, const double* rh
 
 }  // namespace internal
 }  // namespace formwork
+    if (CannotConverge(k, r_norm / rhs_norm, max_iterations)) return false;

@@ -67,8 +67,8 @@ class CholmodNormalEquations {
   /// Gauss-Newton matrix changes little from one step to the next, so CG converges in a few
   /// iterations, each two triangular solves and one product with J^T J instead of a numeric
   /// factorization). It factorizes the new matrix, as without reuse, when CG does not reach
-  /// the tolerance within max_iterations or half a factorization's estimated work, breaks
-  /// down, or when the CG work since the last factorization reaches one factorization's (a
+  /// the tolerance within max_iterations or half a factorization's estimated work (or its
+  /// mean contraction so far says it will not, 10x short), breaks down, or when the CG work since the last factorization reaches one factorization's (a
   /// fresh preconditioner is then cheaper than slow CG). After k consecutive failed CG
   /// attempts the next 2^(k-1) steps factorize directly. The work is estimated from flop counts, not timed, so the choice,
   /// and the iterates, do not depend on the machine's load.
@@ -101,6 +101,10 @@ class CholmodNormalEquations {
   // Preconditioned CG on the caller's values; false if it did not converge.
   bool SolveByReuse(const double* values, const double* rhs, double* solution,
                     int max_iterations, Result* result);
+  // True when CG, after `iterations` of at most `max_iterations`, with the residual at
+  // `relative_residual` times the right-hand side's, is not expected to reach the tolerance
+  // within its budget (see the .cc for the rule and the numbers behind it).
+  bool CannotConverge(int iterations, double relative_residual, int max_iterations) const;
   // y = A x for the symmetric A stored as the upper triangle on our pattern.
   void Multiply(const double* values, const double* x, double* y) const;
 
