@@ -91,24 +91,6 @@ class ScopedSerialOpenMp {
 
 }  // namespace
 
-CholmodNormalEquations::CholmodNormalEquations(int num_threads) : num_threads_(num_threads) {
-  cholmod_start(&common_);
-  // Always supernodal: the BLAS-3 kernels are what make large mesh problems fast (with
-  // OpenBLAS, DEPENDENCIES.md). Small problems lose nothing noticeable.
-  common_.supernodal = CHOLMOD_SUPERNODAL;
-  // A non-positive-definite J^T J is an expected, handled event (we regularize); keep CHOLMOD
-  // from printing about it.
-  common_.print = 0;
-  common_.error_handler = nullptr;
-}
-
-CholmodNormalEquations::~CholmodNormalEquations() {
-  if (solve_x_ != nullptr) cholmod_free_dense(&solve_x_, &common_);
-  if (solve_y_ != nullptr) cholmod_free_dense(&solve_y_, &common_);
-  if (solve_e_ != nullptr) cholmod_free_dense(&solve_e_, &common_);
-  if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
-  cholmod_finish(&common_);
-}
 bool CholmodNormalEquations::CannotConverge(int iterations, double relative_residual,
                                             int max_iterations) const {
   // A failed CG costs as much as the factorization that follows it (bunny00's drag: 6
@@ -127,6 +109,24 @@ bool CholmodNormalEquations::CannotConverge(int iterations, double relative_resi
   return projected > kHopelessFactor * reuse_.tolerance;
 }
 
+CholmodNormalEquations::CholmodNormalEquations(int num_threads) : num_threads_(num_threads) {
+  cholmod_start(&common_);
+  // Always supernodal: the BLAS-3 kernels are what make large mesh problems fast (with
+  // OpenBLAS, DEPENDENCIES.md). Small problems lose nothing noticeable.
+  common_.supernodal = CHOLMOD_SUPERNODAL;
+  // A non-positive-definite J^T J is an expected, handled event (we regularize); keep CHOLMOD
+  // from printing about it.
+  common_.print = 0;
+  common_.error_handler = nullptr;
+}
+
+CholmodNormalEquations::~CholmodNormalEquations() {
+  if (solve_x_ != nullptr) cholmod_free_dense(&solve_x_, &common_);
+  if (solve_y_ != nullptr) cholmod_free_dense(&solve_y_, &common_);
+  if (solve_e_ != nullptr) cholmod_free_dense(&solve_e_, &common_);
+  if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
+  cholmod_finish(&common_);
+}
 
 void CholmodNormalEquations::SetPattern(int n, const std::vector<int>& column_starts,
                                         const std::vector<int>& row_indices,
@@ -472,6 +472,7 @@ bool CholmodNormalEquations::SolveByReuse(const double* values, const double* rh
       std::copy(x.begin(), x.end(), solution);
       return true;
     }
+    if (CannotConverge(k, r_norm / rhs_norm, max_iterations)) return false;
     if (!precondition()) return false;
     const double rz_next = dot(r.data(), z.data());
     const double beta = rz_next / rz;
@@ -483,4 +484,3 @@ bool CholmodNormalEquations::SolveByReuse(const double* values, const double* rh
 
 }  // namespace internal
 }  // namespace formwork
-    if (CannotConverge(k, r_norm / rhs_norm, max_iterations)) return false;
