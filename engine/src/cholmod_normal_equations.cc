@@ -23,15 +23,28 @@ namespace {
 // the symbols are absent and nothing is changed. The setting is process-wide, so the caller's
 // value is restored when the factorization is done. FORMWORK_BLAS_THREADS overrides
 // (benchmarks).
+//
+// After a multi-threaded factorization or solve the worker threads are also stopped
+// (OpenBLAS's blas_thread_shutdown_, what it runs itself before a fork; its next threaded call
+// starts them again, for about a millisecond). Left alone they poll with sched_yield for
+// about 2^28 cycles after every call, i.e. through the first tenth of a second of the next
+// evaluation and line search, where the evaluator wants both cores, and through whatever the
+// other processes of a shared machine run. FORMWORK_BLAS_KEEP_THREADS=1 leaves them running
+// (benchmarks: the before/after comparison).
 class ScopedBlasThreads {
  public:
   explicit ScopedBlasThreads(int num_threads) {
     using SetThreads = void (*)(int);
     using GetThreads = int (*)();
+    using Shutdown = int (*)();
     static const SetThreads set_threads =
         reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
     static const GetThreads get_threads =
         reinterpret_cast<GetThreads>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    static const Shutdown shutdown = std::getenv("FORMWORK_BLAS_KEEP_THREADS") != nullptr
+                                         ? nullptr
+                                         : reinterpret_cast<Shutdown>(
+                                               dlsym(RTLD_DEFAULT, "blas_thread_shutdown_"));
     if (set_threads == nullptr || get_threads == nullptr) return;
     if (const char* forced = std::getenv("FORMWORK_BLAS_THREADS")) {
       const int value = std::atoi(forced);
@@ -39,17 +52,22 @@ class ScopedBlasThreads {
     }
     set_ = set_threads;
     previous_ = get_threads();
-    if (previous_ != num_threads) set_(std::max(1, num_threads));
+    used_ = std::max(1, num_threads);
+    if (previous_ != used_) set_(used_);
+    if (used_ > 1) shutdown_ = shutdown;
   }
   ~ScopedBlasThreads() {
-    if (set_ != nullptr && previous_ > 0) set_(previous_);
+    if (set_ != nullptr && previous_ > 0 && previous_ != used_) set_(previous_);
+    if (shutdown_ != nullptr) shutdown_();
   }
   ScopedBlasThreads(const ScopedBlasThreads&) = delete;
   ScopedBlasThreads& operator=(const ScopedBlasThreads&) = delete;
 
  private:
   void (*set_)(int) = nullptr;
+  int (*shutdown_)() = nullptr;
   int previous_ = 0;
+  int used_ = 1;
 };
 
 // OpenMP inside CHOLMOD: its supernodal factorization runs some loops (scattering A into the
