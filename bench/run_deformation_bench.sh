@@ -8,7 +8,8 @@
 #       iterations) on the same vertex sets; target <= 2x libigl's total;
 #   (3) the same drag on bunny00 after one Loop subdivision (~151k vertices); target <= 10 s.
 # The peer's result is scored with formwork's energy (bench/deformation_energy_at), so the
-# drags can be compared at equal quality: the first iteration whose cost is at or below it.
+# drags can be compared at equal quality: bench/equal_quality.py prints the first iteration
+# whose cost is at or below it, with the solve time up to there next to ARAP's time.
 # For each formwork run: the per-iteration split (evaluate / assemble / factor) from the
 # report, and the whole process under /usr/bin/time (mesh I/O, plugin loading, problem set-up).
 #
@@ -40,12 +41,15 @@ deform() {  # label mesh constraints
   echo
 }
 
-peer() {  # mesh prefix constraints: ARAP's run, then its result scored with formwork's energy
+peer() {  # mesh prefix constraints label: ARAP's run, its result scored with formwork's energy,
+          # and formwork's iteration and solve time at that quality (from the label's report)
   if [[ -x $PEER_PYTHON ]]; then
     /usr/bin/time -f "libigl $TIME_FORMAT" "$PEER_PYTHON" "$ROOT/bench/peer_igl_arap.py" "$1" "$2" \
-      "$2.arap.off"
+      "$2.arap.off" 2>&1 | tee "$2.peer.txt"
     echo "formwork's energy at libigl's result (compare with the cost column above):"
-    "$BUILD/bin/deformation_energy_at" "$1" "$3" "$2.arap.off"
+    "$BUILD/bin/deformation_energy_at" "$1" "$3" "$2.arap.off" | tee "$2.arap_energy.txt"
+    "$PYTHON" "$ROOT/bench/equal_quality.py" "$OUT/$4.report.json" "$2.arap_energy.txt" \
+      "$2.peer.txt" "$4"
   else
     echo "libigl peer skipped: no $PEER_PYTHON (python3.11 -m venv /tmp/bench-venv &&" \
          "/tmp/bench-venv/bin/pip install libigl numpy)"
@@ -59,7 +63,7 @@ deform fandisk_bend "$MESHES/fandisk.off" "$ROOT/resources/constraints/fandisk_b
 echo "### (2) bunny00 handle drag (target <= 2x libigl ARAP total)"
 "$PYTHON" "$ROOT/bench/handle_drag_setup.py" "$MESHES/bunny00.off" "$OUT/bunny00_drag"
 deform bunny00_drag "$MESHES/bunny00.off" "$OUT/bunny00_drag.json"
-peer "$MESHES/bunny00.off" "$OUT/bunny00_drag" "$OUT/bunny00_drag.json"
+peer "$MESHES/bunny00.off" "$OUT/bunny00_drag" "$OUT/bunny00_drag.json" bunny00_drag
 
 echo "### (3) Loop-subdivided bunny handle drag (target <= 10 s)"
 if [[ ! -f $OUT/bunny00_loop1.off ]]; then
@@ -67,4 +71,5 @@ if [[ ! -f $OUT/bunny00_loop1.off ]]; then
 fi
 "$PYTHON" "$ROOT/bench/handle_drag_setup.py" "$OUT/bunny00_loop1.off" "$OUT/bunny00_loop1_drag"
 deform bunny00_loop1_drag "$OUT/bunny00_loop1.off" "$OUT/bunny00_loop1_drag.json"
-peer "$OUT/bunny00_loop1.off" "$OUT/bunny00_loop1_drag" "$OUT/bunny00_loop1_drag.json"
+peer "$OUT/bunny00_loop1.off" "$OUT/bunny00_loop1_drag" "$OUT/bunny00_loop1_drag.json" \
+  bunny00_loop1_drag
