@@ -147,6 +147,12 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
           iteration.factor_seconds += cg.seconds;
           iteration.linear_iterations += cg.iterations;
           solved_inexactly = cg.converged;
+          // CG out of budget: the preconditioner is too weak near this point, and the next steps
+          // would pay the failed CG and the factorization again. The rest of the solve takes
+          // exact steps (bunny00's curvature processing: cross-scale 74 s instead of 98 s of
+          // CPU for sigma 0.9909 against 0.9894, clamp 83 s instead of 127 s for 0.9954 against
+          // 0.9916; BENCHMARKS.md, issue 4).
+          if (!cg.converged) inexact.reset();
         }
         exact_next = false;
         if (!solved_inexactly) {

@@ -4,7 +4,8 @@
 // curvature term couples two rings. The sparsified preconditioner B is positive definite and
 // dominates A = J^T J (B - A positive semidefinite), CG solves A d = b to its tolerance like a
 // dense solve, a deformation with the option reaches the exact path's F, and a CG budget of
-// one iteration with a tiny tolerance falls back to the exact factorization on every step.
+// one iteration with a tiny tolerance falls back to the exact factorization (and the rest of
+// the solve takes exact steps).
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -184,7 +185,7 @@ TEST(SparsifiedCgNormalEquations, DeformationConvergesToTheExactPathsEnergy) {
   // step, and a stop on 2.46 or 2.47 is only taken after an exact step).
   EXPECT_NEAR(b.final_cost, a.final_cost, 1e-6 * a.final_cost);
   EXPECT_GT(cg_iterations, 0);
-  EXPECT_LT(factorized, b.iterations);  // some steps were solved by CG alone (7 of 30 here)
+  EXPECT_LT(factorized, b.iterations);  // some steps were solved by CG alone (6 of 30 here)
 }
 
 TEST(SparsifiedCgNormalEquations, FallsBackToTheExactSolveWhenCgIsOutOfBudget) {
@@ -200,12 +201,14 @@ TEST(SparsifiedCgNormalEquations, FallsBackToTheExactSolveWhenCgIsOutOfBudget) {
   for (size_t k = 1; k < b.iterations_report.size(); ++k) {
     const IterationReport& r = b.iterations_report[k];
     EXPECT_TRUE(r.factorized) << "step " << k;
-    EXPECT_EQ(r.linear_iterations, 1) << "step " << k;  // the one CG iteration, then the factorization
+    // The first step tries its one CG iteration, then factorizes; after that failure every
+    // step of the solve is exact without trying CG.
+    EXPECT_EQ(r.linear_iterations, k == 1 ? 1 : 0) << "step " << k;
     // The fallback is the exact step: the same iterates as the exact path.
     EXPECT_EQ(r.cost, a.iterations_report[k].cost) << "step " << k;
     EXPECT_EQ(r.step_size, a.iterations_report[k].step_size) << "step " << k;
   }
-  std::printf("5 steps, each 1 CG iteration then factorized; F %.10g both\n", b.final_cost);
+  std::printf("5 steps, all factorized (the first after 1 CG iteration); F %.10g both\n", b.final_cost);
 }
 
 TEST(SparsifiedCgNormalEquations, OptionsAreValidated) {

@@ -111,7 +111,8 @@ struct SolverOptions {
     /// rings in J^T J) that factor has far less fill. The step is still a descent direction,
     /// and the line search and stopping rules are unchanged. A step whose CG does not reach
     /// the tolerance within `sparsified_cg_max_iterations` is solved exactly instead
-    /// (IterationReport::factorized). Factorization reuse does not apply.
+    /// (IterationReport::factorized), and so are all later steps of the solve. Factorization
+    /// reuse does not apply.
     kSparsifiedCg,
   };
   LinearSolver linear_solver = LinearSolver::kCholesky;
