@@ -208,11 +208,12 @@ std::optional<Eigen::VectorXd> StraightLineModel::Minimize(int num_threads) cons
   // Normal equations A z = b with A = sum R^T R over the free unknowns (upper triangle) and
   // b = -sum R^T (offset + R_held held).
   const int n = num_unknowns_;
-  std::vector<Eigen::Triplet<double, int>> triplets;
-  triplets.reserve(21 * terms_.size() + static_cast<size_t>(n));
-  // Every diagonal entry is in the pattern, as CholmodNormalEquations requires.
-  for (int i = 0; i < n; ++i) triplets.emplace_back(i, i, 0.0);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  // The terms of each column (CSR: term index and the column's place in the term), so that A
+  // is summed column by column straight into CHOLMOD's compressed upper triangle. (Triplets
+  // sorted and summed by Eigen, then copied, were a third of the start's time on the fisheye
+  // case: 840k of them for 10k vertices.)
+  std::vector<int> term_start(static_cast<size_t>(n) + 1, 0);
   for (const Term& term : terms_) {
     const int m = static_cast<int>(term.rows.cols());
     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> constant = term.offset;
@@ -223,17 +224,55 @@ std::optional<Eigen::VectorXd> StraightLineModel::Minimize(int num_threads) cons
       const int ci = term.columns[i];
       if (ci < 0) continue;
       rhs[ci] -= term.rows.col(i).dot(constant);
-      for (int j = 0; j < m; ++j) {
-        const int cj = term.columns[j];
-        if (cj < 0 || ci > cj) continue;
-        const double value = term.rows.col(i).dot(term.rows.col(j));
-        if (value != 0.0) triplets.emplace_back(ci, cj, value);
+      ++term_start[static_cast<size_t>(ci) + 1];
+    }
+  }
+  for (int c = 0; c < n; ++c) term_start[c + 1] += term_start[c];
+  std::vector<std::pair<int, int>> column_terms(static_cast<size_t>(term_start[n]));
+  {
+    std::vector<int> fill(term_start.begin(), term_start.end() - 1);
+    for (size_t t = 0; t < terms_.size(); ++t) {
+      const Term& term = terms_[t];
+      for (int i = 0; i < static_cast<int>(term.rows.cols()); ++i) {
+        if (term.columns[i] >= 0) column_terms[fill[term.columns[i]]++] = {static_cast<int>(t), i};
       }
     }
   }
-  Eigen::SparseMatrix<double, Eigen::ColMajor, int> upper(n, n);
-  upper.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates; rows sorted
-  upper.makeCompressed();
+  std::vector<int> starts(static_cast<size_t>(n) + 1, 0), rows;
+  std::vector<double> values;
+  rows.reserve(8 * static_cast<size_t>(n));
+  values.reserve(rows.capacity());
+  std::vector<int> position(static_cast<size_t>(n), -1);  // of row r in the current column
+  std::vector<std::pair<int, double>> column_entries;
+  for (int j = 0; j < n; ++j) {
+    column_entries.clear();
+    auto add = [&](int row, double value) {
+      int& at = position[row];
+      if (at >= 0 && at < static_cast<int>(column_entries.size()) && column_entries[at].first == row) {
+        column_entries[at].second += value;
+      } else {
+        at = static_cast<int>(column_entries.size());
+        column_entries.emplace_back(row, value);
+      }
+    };
+    add(j, 0.0);  // every diagonal entry is in the pattern, as CholmodNormalEquations requires
+    for (int e = term_start[j]; e < term_start[j + 1]; ++e) {
+      const Term& term = terms_[static_cast<size_t>(column_terms[e].first)];
+      const int q = column_terms[e].second;
+      for (int p = 0; p < static_cast<int>(term.rows.cols()); ++p) {
+        const int ci = term.columns[p];
+        if (ci < 0 || ci > j) continue;
+        const double value = term.rows.col(p).dot(term.rows.col(q));
+        if (value != 0.0) add(ci, value);
+      }
+    }
+    std::sort(column_entries.begin(), column_entries.end());
+    for (const auto& [row, value] : column_entries) {
+      rows.push_back(row);
+      values.push_back(value);
+    }
+    starts[static_cast<size_t>(j) + 1] = static_cast<int>(rows.size());
+  }
   // Symmetric diagonal scaling, D^-1/2 A D^-1/2 y = D^-1/2 b with z = D^-1/2 y. The unknowns'
   // scales differ by twenty orders of magnitude: a line's angle and offset carry its whole
   // kink weight, while a rigid motion of the photo is held only by k_pos times a vertex's
@@ -243,24 +282,22 @@ std::optional<Eigen::VectorXd> StraightLineModel::Minimize(int num_threads) cons
   // stiffness relative to the conformal entries is about 1e-10, well within double precision.
   Eigen::VectorXd inverse_root(n);
   for (int i = 0; i < n; ++i) {
-    const double d = upper.coeff(i, i);
+    const double d = values[static_cast<size_t>(starts[i + 1]) - 1];  // the diagonal: last in its column
     inverse_root[i] = d > 0 ? 1.0 / std::sqrt(d) : 1.0;
   }
   for (int column = 0; column < n; ++column) {
-    for (Eigen::SparseMatrix<double, Eigen::ColMajor, int>::InnerIterator it(upper, column); it; ++it) {
-      it.valueRef() *= inverse_root[it.row()] * inverse_root[column];
+    for (int k = starts[column]; k < starts[column + 1]; ++k) {
+      values[k] *= inverse_root[rows[k]] * inverse_root[column];
     }
   }
   rhs = rhs.cwiseProduct(inverse_root);
-  const std::vector<int> starts(upper.outerIndexPtr(), upper.outerIndexPtr() + n + 1);
-  const std::vector<int> rows(upper.innerIndexPtr(), upper.innerIndexPtr() + upper.nonZeros());
   // A single factorization of this pattern: no block starts, so CHOLMOD orders with AMD, whose
   // analysis took a third of METIS's on the fisheye case for the same factorization time
   // (BENCHMARKS.md, issue 5).
   internal::CholmodNormalEquations cholmod(std::max(1, num_threads));
   cholmod.SetPattern(n, starts, rows);
   Eigen::VectorXd z(n);
-  const internal::CholmodNormalEquations::Result result = cholmod.Solve(upper.valuePtr(), rhs.data(), z.data());
+  const internal::CholmodNormalEquations::Result result = cholmod.Solve(values.data(), rhs.data(), z.data());
   // The scaled matrix has a unit diagonal. A shift of at most kMaxStartShift times it only
   // moves the modes softer than that, the rigid motions that k_pos alone holds, and moves them
   // towards the photo's position, where k_pos wants them anyway (the fine fisheye mesh needs
