@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "symmetric_upper_product.h"
+
 namespace formwork {
 namespace internal {
 namespace {
@@ -35,18 +37,7 @@ void SparsifiedCgNormalEquations::SetPattern(int n, const std::vector<int>& colu
 }
 
 void SparsifiedCgNormalEquations::Multiply(const double* values, const double* x, double* y) const {
-  std::fill(y, y + n_, 0.0);
-  for (int j = 0; j < n_; ++j) {
-    const double xj = x[j];
-    double yj = 0.0;
-    for (int k = column_starts_[j]; k < column_starts_[j + 1]; ++k) {
-      const int i = row_indices_[k];
-      const double a = values[k];
-      y[i] += a * xj;
-      if (i != j) yj += a * x[i];
-    }
-    y[j] += yj;
-  }
+  MultiplySymmetricUpper(n_, column_starts_, row_indices_, values, x, y);
 }
 
 SparsifiedCgNormalEquations::Result SparsifiedCgNormalEquations::Solve(const double* values,

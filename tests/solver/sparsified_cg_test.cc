@@ -57,6 +57,16 @@ struct CurvatureProblem {
   }
 };
 
+// The problem's J^T J at its current point, with the evaluator that gives its pattern.
+struct EvaluatedNormalEquations {
+  CurvatureProblem problem;
+  FreeParameters free{problem.energies->problem()};
+  ResidualEvaluator evaluator{problem.energies->problem(), free, 1};
+  ResidualEvaluator::NormalEquations equations;
+  bool evaluated = evaluator.Evaluate(&equations);
+  int n = evaluator.num_columns();
+};
+
 // The symmetric matrix stored as its upper triangle on (starts, rows), densely.
 Eigen::MatrixXd Dense(int n, const std::vector<int>& starts, const std::vector<int>& rows,
                       const std::vector<double>& values) {
@@ -71,12 +81,13 @@ Eigen::MatrixXd Dense(int n, const std::vector<int>& starts, const std::vector<i
 }
 
 TEST(SparsifiedPreconditioner, IsPositiveDefiniteAndDominatesARealJtJ) {
-  CurvatureProblem p;
-  const FreeParameters free(p.energies->problem());
-  ResidualEvaluator evaluator(p.energies->problem(), free, 1);
-  ResidualEvaluator::NormalEquations equations;
-  ASSERT_TRUE(evaluator.Evaluate(&equations));
-  const int n = evaluator.num_columns();
+  EvaluatedNormalEquations e;
+  ASSERT_TRUE(e.evaluated);
+  CurvatureProblem& p = e.problem;
+  const FreeParameters& free = e.free;
+  const ResidualEvaluator& evaluator = e.evaluator;
+  const ResidualEvaluator::NormalEquations& equations = e.equations;
+  const int n = e.n;
 
   const auto pairs = internal::NarrowStencilBlockPairs(p.energies->problem(), free);
   // The face pairs are the mesh's edges between free vertices (two vertices are held).
@@ -117,12 +128,13 @@ TEST(SparsifiedPreconditioner, IsPositiveDefiniteAndDominatesARealJtJ) {
 }
 
 TEST(SparsifiedCgNormalEquations, SolvesARealJtJToItsTolerance) {
-  CurvatureProblem p;
-  const FreeParameters free(p.energies->problem());
-  ResidualEvaluator evaluator(p.energies->problem(), free, 1);
-  ResidualEvaluator::NormalEquations equations;
-  ASSERT_TRUE(evaluator.Evaluate(&equations));
-  const int n = evaluator.num_columns();
+  EvaluatedNormalEquations e;
+  ASSERT_TRUE(e.evaluated);
+  CurvatureProblem& p = e.problem;
+  const FreeParameters& free = e.free;
+  const ResidualEvaluator& evaluator = e.evaluator;
+  const ResidualEvaluator::NormalEquations& equations = e.equations;
+  const int n = e.n;
   const Eigen::MatrixXd a = Dense(n, evaluator.column_starts(), evaluator.row_indices(), equations.jtj);
   const Eigen::Map<const Eigen::VectorXd> gradient(equations.gradient.data(), n);
   const Eigen::VectorXd rhs = -gradient;
