@@ -143,7 +143,7 @@ CurvatureProcessingSpec ParseCurvatureProcessingSpec(const Json& document, const
   if (root.Has("solver")) {
     const Entry s = root.Child("solver");
     std::set<std::string> keys = {"minimizer",         "max_iterations", "function_tolerance", "reinitializations",
-                                  "threads",           "sigma_tolerance", "sigma_window"};
+                                  "threads",           "sigma_tolerance", "sigma_window",      "sigma_goal"};
     keys.insert(json_entry::LinearSolverKeys().begin(), json_entry::LinearSolverKeys().end());
     s.RequireObject(keys);
     json_entry::ParseLinearSolverKeys(s, spec.solver);
@@ -171,6 +171,10 @@ CurvatureProcessingSpec ParseCurvatureProcessingSpec(const Json& document, const
     if (s.Has("sigma_window")) {
       spec.sigma_window = s.Child("sigma_window").Integer();
       if (spec.sigma_window < 1) s.Child("sigma_window").Fail("must be at least 1");
+    }
+    if (s.Has("sigma_goal")) {
+      spec.sigma_goal = s.Child("sigma_goal").NonNegativeNumber();
+      if (spec.sigma_goal > 1) s.Child("sigma_goal").Fail("must be at most 1 (sigma is 1 when every target is met)");
     }
     if (s.Has("threads")) {
       spec.solver.num_threads = s.Child("threads").Integer();

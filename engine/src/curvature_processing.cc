@@ -119,6 +119,9 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
   if (!(spec.sigma_tolerance >= 0) || !std::isfinite(spec.sigma_tolerance)) {
     throw Error("curvature processing", fmt::format("sigma_tolerance must be finite and >= 0, got {}", spec.sigma_tolerance));
   }
+  if (!(spec.sigma_goal >= 0 && spec.sigma_goal <= 1)) {
+    throw Error("curvature processing", fmt::format("sigma_goal must be in [0, 1], got {}", spec.sigma_goal));
+  }
   if (spec.sigma_window < 1) {
     throw Error("curvature processing", fmt::format("sigma_window must be at least 1, got {}", spec.sigma_window));
   }
@@ -192,6 +195,7 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
   std::vector<double> trace;
   CurvatureSolveOutcome steps;  // the linear solves and time split of the current solve
   bool stalled = false;
+  bool reached_goal = false;
   setup.solver.callback = [&](const IterationReport& report) {
     if (report.iteration > 0) {
       steps.linear_iterations.push_back(report.linear_iterations);
@@ -204,6 +208,10 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
     const double error = curvature_error(report);
     if (trace.empty()) start_error = error;
     trace.push_back(start_error > 0 ? start_sigma + (1 - start_sigma) * (1 - error / start_error) : start_sigma);
+    if (spec.sigma_goal > 0 && trace.back() >= spec.sigma_goal) {
+      reached_goal = true;
+      return false;  // as below: this iterate is the result, "sigma_goal"
+    }
     const size_t window = static_cast<size_t>(spec.sigma_window);
     // (false for NaN: no estimate, no stop)
     if (spec.sigma_tolerance > 0 && trace.size() > window &&
@@ -222,11 +230,12 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
     trace.clear();
     steps = CurvatureSolveOutcome();
     stalled = false;
+    reached_goal = false;
     start_sigma = round == 0 ? 0.0 : best;  // sigma of the input is 0 by (3.23)
     const auto round_start = std::chrono::steady_clock::now();
     DeformationResult deformation = Deform(current, setup, registry);
-    if (stalled) {
-      deformation.summary.termination = "sigma";
+    if (stalled || reached_goal) {
+      deformation.summary.termination = reached_goal ? "sigma_goal" : "sigma";
       deformation.summary.converged = true;
     }
     ++result.solves;
@@ -251,7 +260,7 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
     result.kept_solves = round + 1;
     result.deformation = std::move(deformation);
     current = std::move(candidate);
-    if (stopped) break;
+    if (stopped || reached_goal) break;
     // The rule on sigma: a round that barely raised it ends the re-initialization.
     if (round > 0 && spec.sigma_tolerance > 0 && gain < spec.sigma_tolerance) break;
   }

@@ -34,7 +34,7 @@ list of {"type": scale | constant | negate | clamp | cross_scale | enhance | bil
 vertex selector, ...}), optionally "scales" (more target layers at coarser scales), "fixed"
 (vertex selectors), "weights" (conformal, areal, curvature, position) and "solver"
 (max_iterations, function_tolerance, reinitializations, threads, sigma_tolerance, sigma_window:
-the stopping rule on sigma); errors name the entry, e.g.
+the stopping rule on sigma; sigma_goal: stop once sigma reaches it); errors name the entry, e.g.
 "filters: filters[1] (scale): unknown key 'kappa3' ...". progress: optional callable taking a
 dict (iteration, cost, max_gradient, step_size) after every iteration; returning False cancels.
 

@@ -261,7 +261,8 @@ TEST(CurvatureFilterFile, ParsesTheIssueExample) {
                 {"type": "bilateral", "sigma_spatial": 2.0, "sigma_curvature": 0.5},
                 {"type": "enhance", "amount": 0.25, "region": {"sphere": {"center": [0, 0, 0], "radius": 0.3}}}],
     "scales": [{"radius": 3, "weight": 0.5, "filters": [{"type": "constant", "value": 1.5}]}],
-    "solver": {"reinitializations": 3, "max_iterations": 20, "sigma_tolerance": 0.002, "sigma_window": 4}})"),
+    "solver": {"reinitializations": 3, "max_iterations": 20, "sigma_tolerance": 0.002, "sigma_window": 4,
+               "sigma_goal": 0.95}})"),
                                                  grid, "f.json");
   EXPECT_EQ(spec.fixed.size(), 10u);  // rows y = 0 and y = 0.25 of the 5 x 5 grid
   ASSERT_EQ(spec.layers.size(), 2u);
@@ -285,6 +286,7 @@ TEST(CurvatureFilterFile, ParsesTheIssueExample) {
   EXPECT_EQ(spec.solver.max_iterations, 20);
   EXPECT_EQ(spec.sigma_tolerance, 0.002);
   EXPECT_EQ(spec.sigma_window, 4);
+  EXPECT_EQ(spec.sigma_goal, 0.95);
 }
 
 TEST(CurvatureFilterFile, ErrorsNameTheFileAndTheEntry) {
@@ -311,6 +313,8 @@ TEST(CurvatureFilterFile, ErrorsNameTheFileAndTheEntry) {
             "f.json: solver.reinitializations: must not be negative");
   EXPECT_EQ(ErrorOf(R"({"filters": [], "solver": {"sigma_window": 0}})"),
             "f.json: solver.sigma_window: must be at least 1");
+  EXPECT_EQ(ErrorOf(R"({"filters": [], "solver": {"sigma_goal": 1.5}})"),
+            "f.json: solver.sigma_goal: must be at most 1 (sigma is 1 when every target is met)");
   EXPECT_EQ(ErrorOf(R"({"filters": [], "solver": {"sigma_tolerance": -0.1}})").rfind("f.json: solver.sigma_tolerance: ", 0),
             0u);
 }

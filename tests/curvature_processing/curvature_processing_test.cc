@@ -334,6 +334,39 @@ TEST(CurvatureProcessing, SigmaStoppingRuleEndsSolvesThatNoLongerRaiseSigma) {
   EXPECT_THROW(ProcessCurvature(model.mesh, spec, Plugins()), Error);
 }
 
+// The goal on sigma ends the solve at the first iteration whose sigma reaches it, with no
+// re-initialization after it: the result scores at least the goal (the first solve's sigma
+// trace is exact), and the iteration before it had not reached the goal.
+TEST(CurvatureProcessing, SigmaGoalStopsAtTheFirstIterationThatReachesIt) {
+  const RevolutionModel model;
+  const Row row{"kappa2 -> -kappa2", 0.988, {Negate2()}};
+  CurvatureProcessingSpec spec;
+  CurvatureLayer layer;
+  layer.filters = row.filters;
+  spec.layers.push_back(layer);
+  spec.fixed = model.fixed;
+  spec.sigma_goal = 0.5;
+  const CurvatureProcessingResult goal = ProcessCurvature(model.mesh, spec, Plugins());
+  std::cout << "sigma goal 0.5: sigma " << goal.sigma << " in " << goal.iterations << " iterations, "
+            << goal.solves << " solves, " << goal.rounds.at(0).termination << "\n";
+  ASSERT_EQ(goal.rounds.size(), 1u);
+  const CurvatureSolveOutcome& round = goal.rounds[0];
+  EXPECT_EQ(round.termination, "sigma_goal");
+  ASSERT_GE(round.sigma_trace.size(), 2u);
+  EXPECT_GE(round.sigma_trace.back(), 0.5);
+  EXPECT_LT(round.sigma_trace[round.sigma_trace.size() - 2], 0.5);
+  EXPECT_GE(goal.sigma, 0.5 - 1e-9);
+  EXPECT_NEAR(goal.sigma, round.sigma_trace.back(), 1e-9);
+  // Without the goal the same solve goes on past it.
+  spec.sigma_goal = 0;
+  spec.reinitializations = 0;
+  const CurvatureProcessingResult full = ProcessCurvature(model.mesh, spec, Plugins());
+  EXPECT_GT(full.iterations, goal.iterations);
+  EXPECT_GT(full.sigma, goal.sigma);
+  spec.sigma_goal = 1.5;
+  EXPECT_THROW(ProcessCurvature(model.mesh, spec, Plugins()), Error);
+}
+
 // A result written by `formwork curvature --out` and read back scores what the report says.
 // While the writers rounded to float32, one ring of this row's tube recomputed to kappa2 -0.67
 // +- 1.64 instead of 0.68 and sigma to 0.453 instead of 0.865 (barycentric curvatures are

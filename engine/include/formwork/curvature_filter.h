@@ -105,6 +105,11 @@ struct CurvatureProcessingSpec {
   /// instead of 44 in 3 (0.994); the tube's kappa2 -> -kappa2, 67 instead of 78 (0.9577 both).
   double sigma_tolerance = 0.0;
   int sigma_window = 5;  ///< >= 1 iterations
+  /// A goal for sigma: the solve stops after the first iteration whose sigma (read off the
+  /// curvature energy as for `sigma_tolerance`) reaches it, and no re-initialization round
+  /// follows. For a known quality bar ("realize 95% of the edit"), and for comparing timings at
+  /// equal quality. 0 (the default) turns it off; at most 1.
+  double sigma_goal = 0.0;
   SolverOptions solver = [] {
     SolverOptions options;
     options.function_tolerance = 1e-7;
