@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <unordered_map>
 
 #include "formwork/error.h"
 #include "formwork/geometry.h"
@@ -70,55 +69,93 @@ std::vector<std::vector<int>> CurvatureRegions(const Mesh& mesh, double radius) 
   return regions;
 }
 
+namespace {
+
+// Per-thread marks for BuildCurvatureStencil, indexed by global vertex, face and edge ids. A
+// mark is valid only if its stamp is the current call's, so nothing is cleared between calls
+// and each call costs only what its stencil touches. (Hash maps here made the stencils most of
+// the cost of a cross-scale curvature field: regions of a few hundred vertices on bunny00.)
+struct StencilMarks {
+  std::vector<unsigned> region_stamp;  // vertex is in S
+  std::vector<unsigned> local_stamp;   // vertex has a local index ...
+  std::vector<int> local_index;        // ... this one
+  std::vector<unsigned> face_stamp, edge_stamp;
+  unsigned stamp = 0;
+
+  void Begin(size_t vertices, size_t faces, size_t edges) {
+    if (++stamp == 0) {  // wrapped: every old stamp could match again
+      std::fill(region_stamp.begin(), region_stamp.end(), 0u);
+      std::fill(local_stamp.begin(), local_stamp.end(), 0u);
+      std::fill(face_stamp.begin(), face_stamp.end(), 0u);
+      std::fill(edge_stamp.begin(), edge_stamp.end(), 0u);
+      stamp = 1;
+    }
+    if (region_stamp.size() < vertices) {
+      region_stamp.resize(vertices, 0u);
+      local_stamp.resize(vertices, 0u);
+      local_index.resize(vertices, -1);
+    }
+    if (face_stamp.size() < faces) face_stamp.resize(faces, 0u);
+    if (edge_stamp.size() < edges) edge_stamp.resize(edges, 0u);
+  }
+};
+
+}  // namespace
+
 CurvatureStencil BuildCurvatureStencil(const Mesh& mesh, int vertex,
                                        const std::vector<int>& region) {
   const TriMesh& om = mesh.om();
   if (vertex < 0 || vertex >= mesh.num_vertices()) {
     throw Error("curvature tensor", "vertex " + std::to_string(vertex) + " out of range");
   }
+  thread_local StencilMarks marks;
+  marks.Begin(om.n_vertices(), om.n_faces(), om.n_edges());
+  const unsigned stamp = marks.stamp;
   CurvatureStencil stencil;
-  std::unordered_map<int, int> in_region;  // global id -> 1
-  for (int u : region) in_region[u] = 1;
-  if (!in_region.count(vertex)) {
+  for (int u : region) {
+    if (u < 0 || u >= mesh.num_vertices()) {
+      throw Error("curvature tensor", "the region of vertex " + std::to_string(vertex) +
+                                          " holds vertex " + std::to_string(u) + ", out of range");
+    }
+    marks.region_stamp[u] = stamp;
+  }
+  if (marks.region_stamp[vertex] != stamp) {
     throw Error("curvature tensor", "the region of vertex " + std::to_string(vertex) +
                                         " does not contain the vertex");
   }
+  auto in_region = [&](int id) { return marks.region_stamp[id] == stamp ? 1 : 0; };
   // Region in BFS order with the centre first (CurvatureRegions already gives that order).
   stencil.region.push_back(vertex);
   for (int u : region) {
     if (u != vertex) stencil.region.push_back(u);
   }
-  std::unordered_map<int, int> local;  // global id -> local index
   auto local_of = [&](int global) {
-    auto it = local.find(global);
-    if (it != local.end()) return it->second;
+    if (marks.local_stamp[global] == stamp) return marks.local_index[global];
     const int index = static_cast<int>(stencil.vertices.size());
-    local.emplace(global, index);
+    marks.local_stamp[global] = stamp;
+    marks.local_index[global] = index;
     stencil.vertices.push_back(global);
     return index;
   };
   local_of(vertex);
-  auto count_in = [&](std::initializer_list<int> ids) {
-    int k = 0;
-    for (int id : ids) k += in_region.count(id) ? 1 : 0;
-    return k;
-  };
-  std::unordered_map<int, int> faces_seen, edges_seen;
   for (int u : stencil.region) {
     const auto uh = om.vertex_handle(u);
     for (const auto fh : om.vf_range(uh)) {
-      if (!faces_seen.emplace(fh.idx(), 1).second) continue;
+      if (marks.face_stamp[fh.idx()] == stamp) continue;
+      marks.face_stamp[fh.idx()] = stamp;
       int ids[3], k = 0;
       for (const auto vh : om.fv_range(fh)) ids[k++] = vh.idx();
       CurvatureStencil::Face face;
       face.i = local_of(ids[0]);
       face.j = local_of(ids[1]);
       face.k = local_of(ids[2]);
-      face.fraction = count_in({ids[0], ids[1], ids[2]}) / 3.0;  // B_f of eq. (A.11)
+      face.fraction = (in_region(ids[0]) + in_region(ids[1]) + in_region(ids[2])) / 3.0;  // B_f of eq. (A.11)
+      face.id = fh.idx();
       stencil.faces.push_back(face);
     }
     for (const auto eh : om.ve_range(uh)) {
-      if (!edges_seen.emplace(eh.idx(), 1).second) continue;
+      if (marks.edge_stamp[eh.idx()] == stamp) continue;
+      marks.edge_stamp[eh.idx()] = stamp;
       if (om.is_boundary(eh)) {
         // beta = 0 on a boundary edge (one face only), so it adds nothing to K; B still holds
         // its faces' areas, which is why boundary values are biased and flagged.
@@ -134,7 +171,8 @@ CurvatureStencil BuildCurvatureStencil(const Mesh& mesh, int vertex,
       edge.b = local_of(b);
       edge.left = local_of(om.to_vertex_handle(om.next_halfedge_handle(h0)).idx());
       edge.right = local_of(om.to_vertex_handle(om.next_halfedge_handle(h1)).idx());
-      edge.fraction = count_in({a, b}) / 2.0;  // B_e of eq. (A.16)
+      edge.fraction = (in_region(a) + in_region(b)) / 2.0;  // B_e of eq. (A.16)
+      edge.id = eh.idx();
       stencil.edges.push_back(edge);
     }
   }

@@ -9,9 +9,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <string>
-#include <unordered_map>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -82,9 +83,10 @@ class SharedCurvature final : public SharedQuantities {
     int jacobian_offset = 0;  // into jacobians_: 6 doubles per local vertex
   };
 
-  SharedCurvature(const double* positions, int num_vertices)
+  // `num_faces`, `num_edges`: the mesh's, whose ids the stencils carry.
+  SharedCurvature(const double* positions, int num_vertices, int num_faces, int num_edges)
       : positions_(positions), snapshot_(3 * static_cast<size_t>(num_vertices), 0.0),
-        face_index_(), edge_index_() {}
+        face_slot_(static_cast<size_t>(num_faces), -1), edge_slot_(static_cast<size_t>(num_edges), -1) {}
 
   // Adds the term of one stencil; returns its index (the cost function's handle).
   int Add(const CurvatureStencil& stencil, const Eigen::Vector2d& target, double scale,
@@ -96,17 +98,23 @@ class SharedCurvature final : public SharedQuantities {
     term.umbilic = umbilic;
     term.cylindric = cylindric;
     auto global = [&](int local) { return stencil.vertices[static_cast<size_t>(local)]; };
+    // A mesh face (edge) has the same vertices, in the same order, in every stencil, so its
+    // id finds the one shared slot.
     for (const CurvatureStencil::Face& f : stencil.faces) {
-      const std::array<int, 3> key{global(f.i), global(f.j), global(f.k)};
-      auto [it, inserted] = face_index_.emplace(key, static_cast<int>(face_vertices_.size()));
-      if (inserted) face_vertices_.push_back(key);
-      term.faces.push_back({it->second, f.i, f.j, f.k, f.fraction});
+      int& slot = face_slot_.at(static_cast<size_t>(f.id));
+      if (slot < 0) {
+        slot = static_cast<int>(face_vertices_.size());
+        face_vertices_.push_back({global(f.i), global(f.j), global(f.k)});
+      }
+      term.faces.push_back({slot, f.i, f.j, f.k, f.fraction});
     }
     for (const CurvatureStencil::Edge& e : stencil.edges) {
-      const std::array<int, 4> key{global(e.a), global(e.b), global(e.left), global(e.right)};
-      auto [it, inserted] = edge_index_.emplace(key, static_cast<int>(edge_vertices_.size()));
-      if (inserted) edge_vertices_.push_back(key);
-      term.edges.push_back({it->second, e.a, e.b, e.left, e.right, e.fraction});
+      int& slot = edge_slot_.at(static_cast<size_t>(e.id));
+      if (slot < 0) {
+        slot = static_cast<int>(edge_vertices_.size());
+        edge_vertices_.push_back({global(e.a), global(e.b), global(e.left), global(e.right)});
+      }
+      term.edges.push_back({slot, e.a, e.b, e.left, e.right, e.fraction});
     }
     term.jacobian_offset = static_cast<int>(jacobian_size_);
     jacobian_size_ += 6 * term.vertices.size();
@@ -123,8 +131,8 @@ class SharedCurvature final : public SharedQuantities {
     face_cold_.resize(face_vertices_.size());
     edge_hot_.resize(edge_vertices_.size());
     edge_cold_.resize(edge_vertices_.size());
-    face_index_.clear();
-    edge_index_.clear();
+    face_slot_ = std::vector<int>();
+    edge_slot_ = std::vector<int>();
   }
 
   int num_passes() const override { return 2; }
@@ -332,15 +340,6 @@ class SharedCurvature final : public SharedQuantities {
     }
   }
 
-  struct ArrayHash {
-    template <size_t N>
-    size_t operator()(const std::array<int, N>& key) const {
-      size_t h = 0;
-      for (int v : key) h = h * 1000003u ^ static_cast<size_t>(v + 1);
-      return h;
-    }
-  };
-
   const double* positions_;
   std::vector<double> snapshot_;
   std::vector<std::array<int, 3>> face_vertices_;
@@ -350,8 +349,7 @@ class SharedCurvature final : public SharedQuantities {
   std::vector<EdgeHot> edge_hot_;
   std::vector<EdgeCold> edge_cold_;
   std::vector<Term> terms_;
-  std::unordered_map<std::array<int, 3>, int, ArrayHash> face_index_;
-  std::unordered_map<std::array<int, 4>, int, ArrayHash> edge_index_;
+  std::vector<int> face_slot_, edge_slot_;  // mesh face / edge id -> slot, -1 if none yet
   size_t jacobian_size_ = 0;
   std::vector<double> residuals_;
   std::vector<char> ok_;
@@ -456,8 +454,12 @@ class CurvatureEnergy final : public EnergyBlock {
     // normalization for scale invariance: A_vi scales by s^2 and (kappa' - kappa)^2 by s^-2.
     const Eigen::VectorXd areas = BarycentricVertexAreas(reference);
     std::shared_ptr<SharedCurvature> shared;
-    if (context.cache) shared = std::make_shared<SharedCurvature>(context.positions, n);
-    int added = 0;
+    if (context.cache) {
+      shared = std::make_shared<SharedCurvature>(context.positions, n, reference.num_faces(),
+                                                 static_cast<int>(reference.om().n_edges()));
+    }
+    std::vector<int> terms;  // the vertices that get a term
+    std::vector<double> term_weights;
     for (int v = 0; v < n; ++v) {
       const double vertex_weight = context.vertex_weights ? (*context.vertex_weights)[v] : 1.0;
       const double w = weight_ * vertex_weight * areas[v];
@@ -466,7 +468,15 @@ class CurvatureEnergy final : public EnergyBlock {
       // they are the same smooth function of the positions on both meshes, so preserving them
       // is meaningful and the energy is still zero at the identity.
       if (!(w > 0)) continue;
-      CurvatureStencil stencil = BuildCurvatureStencil(reference, v, regions[v]);
+      terms.push_back(v);
+      term_weights.push_back(w);
+    }
+    std::vector<CurvatureStencil> stencils = BuildStencils(reference, terms, regions);
+    int added = 0;
+    for (size_t t = 0; t < terms.size(); ++t) {
+      const int v = terms[t];
+      const double w = term_weights[t];
+      CurvatureStencil stencil = std::move(stencils[t]);
       const Eigen::Vector2d target =
           given ? Eigen::Vector2d((*given)[2 * v], (*given)[2 * v + 1])
                 : Eigen::Vector2d(rest.kappa1[v], rest.kappa2[v]);
@@ -487,6 +497,41 @@ class CurvatureEnergy final : public EnergyBlock {
   }
 
  private:
+  // The stencils of `vertices`, built on two threads: they only read the mesh, and for a
+  // large region scale they are most of the problem's set-up. Ceres' AddResidualBlock, which
+  // is not thread safe, stays on the caller's thread.
+  static std::vector<CurvatureStencil> BuildStencils(const Mesh& mesh, const std::vector<int>& vertices,
+                                                     const std::vector<std::vector<int>>& regions) {
+    std::vector<CurvatureStencil> stencils(vertices.size());
+    auto build = [&](size_t begin, size_t end) {
+      for (size_t t = begin; t < end; ++t) {
+        stencils[t] = BuildCurvatureStencil(mesh, vertices[t], regions[static_cast<size_t>(vertices[t])]);
+      }
+    };
+    const size_t half = vertices.size() / 2;
+    if (half < 512) {
+      build(0, vertices.size());
+      return stencils;
+    }
+    std::exception_ptr failure;
+    std::thread second([&] {
+      try {
+        build(half, vertices.size());
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    });
+    try {
+      build(0, half);
+    } catch (...) {
+      second.join();
+      throw;
+    }
+    second.join();
+    if (failure) std::rethrow_exception(failure);
+    return stencils;
+  }
+
   double weight_;
   double scale_;
   UmbilicDerivative umbilic_;

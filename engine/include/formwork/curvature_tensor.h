@@ -38,11 +38,13 @@ struct CurvatureStencil {
   struct Edge {
     int a = -1, b = -1, left = -1, right = -1;
     double fraction = 0;  ///< B_e, 1/2 or 1
+    int id = -1;          ///< the mesh's edge index
   };
   /// A face with B_f > 0, local vertex indices counter-clockwise.
   struct Face {
     int i = -1, j = -1, k = -1;
     double fraction = 0;  ///< B_f, 1/3, 2/3 or 1
+    int id = -1;          ///< the mesh's face index
   };
   /// Global vertex ids of the local vertices, unique, the centre first. These are all vertices
   /// the tensor depends on: the vertices of every face incident to a vertex of S (for S = {v},
