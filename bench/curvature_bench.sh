@@ -8,8 +8,11 @@
 # SIGMA_TOLERANCE=0.001 in the environment adds the stopping rule on sigma to every case
 # ("solver": {"sigma_tolerance": ...}, CurvatureProcessingSpec::sigma_tolerance);
 # LINEAR_SOLVER=cholesky|sparsified_cg and CG_TOLERANCE=x set the solver's "linear_solver" and
-# "sparsified_cg_tolerance" (docs/constraints.md). Each case runs under /usr/bin/time; its wall,
-# user and system seconds go to $OUT/CASE.time.
+# "sparsified_cg_tolerance" (docs/constraints.md). AT_THESIS_SIGMA=1 stops each bunny case at the
+# sigma the thesis reports for it (Table 3.1: clamp .821, cross-scale .963, enhance .721) with
+# "sigma_goal" (docs/curvature_filters.md), the timing at the thesis's quality; fandisk has no
+# thesis value and runs as without it. Each case runs under /usr/bin/time; its wall, user and
+# system seconds go to $OUT/CASE.time.
 set -eu
 BUILD=${1:?usage: curvature_bench.sh BUILD_DIR [OUT_DIR]}
 OUT=${2:-$BUILD/curvature_bench}
@@ -26,16 +29,21 @@ add_key() { KEYS="${KEYS:+$KEYS, }$1"; }
 if [ -n "${SIGMA_TOLERANCE:-}" ]; then add_key "\"sigma_tolerance\": $SIGMA_TOLERANCE"; fi
 if [ -n "${LINEAR_SOLVER:-}" ]; then add_key "\"linear_solver\": \"$LINEAR_SOLVER\""; fi
 if [ -n "${CG_TOLERANCE:-}" ]; then add_key "\"sparsified_cg_tolerance\": $CG_TOLERANCE"; fi
-SOLVER=''
-if [ -n "$KEYS" ]; then SOLVER=", \"solver\": {$KEYS}"; fi
+# solver_object SIGMA_GOAL: the "solver" entry of a filters file (empty without keys)
+solver_object() {
+  keys=$KEYS
+  if [ -n "${AT_THESIS_SIGMA:-}" ] && [ -n "$1" ]; then keys="${keys:+$keys, }\"sigma_goal\": $1"; fi
+  if [ -n "$keys" ]; then printf ', "solver": {%s}' "$keys"; fi
+}
+SOLVER=$(solver_object '')
 cat > "$OUT/bunny_clamp.json" <<JSON
-{"fixed": [$BASE], "filters": [{"type": "clamp", "min": -30, "max": 30}]$SOLVER}
+{"fixed": [$BASE], "filters": [{"type": "clamp", "min": -30, "max": 30}]$(solver_object 0.821)}
 JSON
 cat > "$OUT/bunny_cross_scale.json" <<JSON
-{"fixed": [$BASE], "filters": [{"type": "cross_scale", "radius": 4}]$SOLVER}
+{"fixed": [$BASE], "filters": [{"type": "cross_scale", "radius": 4}]$(solver_object 0.963)}
 JSON
 cat > "$OUT/bunny_enhance.json" <<JSON
-{"fixed": [$BASE], "filters": [{"type": "enhance", "amount": 0.5}]$SOLVER}
+{"fixed": [$BASE], "filters": [{"type": "enhance", "amount": 0.5}]$(solver_object 0.721)}
 JSON
 cat > "$OUT/fandisk_clamp.json" <<JSON
 {"filters": [{"type": "clamp", "min": -5}]$SOLVER}
