@@ -393,6 +393,11 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
 
 bool CholmodNormalEquations::SolveFactorized(const double* rhs, double* solution) {
   if (!have_factor_ || factor_ == nullptr) return false;
+  // One thread: the supernodal solve of one right-hand side is a chain of BLAS-2 calls,
+  // memory-bound and small. Left at OpenBLAS's own default (one thread per core) it threaded
+  // some of its dgemv calls, so the sparsified preconditioner's result, and every CG iterate
+  // after it, depended on the machine's core count, and the workers were left polling.
+  ScopedBlasThreads blas_threads(1);
   const size_t size = static_cast<size_t>(n_);
   cholmod_dense b{};
   b.nrow = size;
