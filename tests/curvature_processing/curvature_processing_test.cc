@@ -574,5 +574,42 @@ TEST(CurvatureProcessing, BunnyClampCrossScaleEnhance) {
   }
 }
 
+// Table 3.1's bunny rows on bunny00 itself (37,706 vertices, the model), each stopped by
+// sigma_goal once it reaches 0.9 of the thesis's value: the assertion is that the solve gets
+// there within its iterations. (The decimated bunny's enhance row above stalls at 0.468; the
+// full bunny's runs to convergence are in bench/curvature_bench.sh: clamp 0.994, cross-scale
+// 0.991, enhance 0.754.)
+TEST(CurvatureProcessing, BunnyRowsReachNineTenthsOfTheThesisOnBunny00) {
+  const Mesh bunny = ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/bunny00.off");
+  const std::vector<int> base = BunnyBase(bunny);
+  ASSERT_GT(base.size(), 1000u);
+  const double bound = ClampBound(bunny);
+  CurvatureFilter clamp = Make("clamp");
+  clamp.min = -bound;
+  clamp.max = bound;
+  CurvatureFilter cross = Make("cross_scale");
+  cross.radius = 4.0;
+  CurvatureFilter enhance = Make("enhance");
+  std::cout << "bunny00: " << bunny.num_vertices() << " vertices, " << base.size() << " fixed, clamp interval ["
+            << -bound << ", " << bound << "]\n";
+  const std::vector<Row> rows = {{"bunny00 clamp", 0.821, {clamp}},
+                                 {"bunny00 cross-scale", 0.963, {cross}},
+                                 {"bunny00 enhance", 0.721, {enhance}}};
+  for (const Row& row : rows) {
+    CurvatureProcessingSpec spec;
+    CurvatureLayer layer;
+    layer.filters = row.filters;
+    spec.layers.push_back(layer);
+    spec.fixed = base;
+    spec.sigma_goal = 0.9 * row.thesis;
+    const CurvatureProcessingResult result = ProcessCurvature(bunny, spec, Plugins());
+    std::cout << row.name << ": sigma " << result.sigma << " (goal " << spec.sigma_goal << ", thesis " << row.thesis
+              << ") after " << result.iterations << " iterations in " << result.solves << " solves, "
+              << result.seconds << " s, " << result.rounds.back().termination << "\n";
+    EXPECT_GE(result.sigma, 0.9 * row.thesis) << row.name;
+    EXPECT_EQ(result.rounds.back().termination, "sigma_goal") << row.name;
+  }
+}
+
 }  // namespace
 }  // namespace formwork
