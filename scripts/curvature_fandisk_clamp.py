@@ -9,8 +9,13 @@ and the bending budget: the integrated kappa2 (sum of barycentric area x kappa2)
 concave vertices before and after, and the area a fillet at kappa2 = -5 would need to carry it.
 
 Usage: curvature_fandisk_clamp.py PYTHON_DIR [--mesh FANDISK] [--tol EPS_F] [--iters N]
-       [--reinit N] [--conformal K] [--curvature K] [--position K] [--scale S]
+       [--reinit N] [--conformal K] [--curvature K] [--position K] [--scale S] [--as-bound]
+       [--out MESH]
 --scale multiplies the positions by S first: the bound -5 is in the model's length units.
+--as-bound makes the clamp a bound ({"as_bound": true}): a curvature above -5 may bend down to
+-5 instead of being held at its original value. Then the fillet measures are printed too: by
+rings from the originally concave vertices, the vertices with kappa2 in [-5.5, -1] and their
+integrated kappa2, and how far the curvatures of vertices farther out moved.
 """
 import argparse
 import json
@@ -39,6 +44,8 @@ def main():
     parser.add_argument("--curvature", type=float)
     parser.add_argument("--position", type=float)
     parser.add_argument("--scale", type=float, default=1.0)
+    parser.add_argument("--as-bound", action="store_true")
+    parser.add_argument("--out")
     args = parser.parse_args()
     sys.path.insert(0, args.python_dir)
     import numpy as np
@@ -47,7 +54,10 @@ def main():
     mesh = fw.read_mesh(args.mesh)
     if args.scale != 1.0:
         mesh = fw.Mesh(np.asarray(mesh.vertices) * args.scale, np.asarray(mesh.faces))
-    doc = {"filters": [{"type": "clamp", "min": -5.0}], "solver": {}, "weights": {}}
+    clamp = {"type": "clamp", "min": -5.0}
+    if args.as_bound:
+        clamp["as_bound"] = True
+    doc = {"filters": [clamp], "solver": {}, "weights": {}}
     for key, section, name in (("tol", "solver", "function_tolerance"), ("iters", "solver", "max_iterations"),
                                ("reinit", "solver", "reinitializations"), ("conformal", "weights", "conformal"),
                                ("curvature", "weights", "curvature"), ("position", "weights", "position")):
@@ -69,6 +79,46 @@ def main():
           f"{int(((before >= -5) & (after < -5.5)).sum())} new ones")
     budget("before", before, areas)
     budget("after (input areas, as sigma)", after, areas)
+    rings(mesh, before, after, areas)
+    if args.out:
+        fw.write_mesh(result, args.out)
+
+
+def rings(mesh, before, after, areas):
+    """Fillet measures by ring distance from the originally concave vertices (kappa2 < -5)."""
+    import numpy as np
+    faces = np.asarray(mesh.faces)
+    n = len(before)
+    neighbours = [set() for _ in range(n)]
+    for a, b, c in faces:
+        neighbours[a].update((b, c))
+        neighbours[b].update((a, c))
+        neighbours[c].update((a, b))
+    ring = np.full(n, -1)
+    frontier = list(np.nonzero(before < -5)[0])
+    ring[frontier] = 0
+    level = 0
+    while frontier:
+        level += 1
+        nxt = []
+        for v in frontier:
+            for w in neighbours[v]:
+                if ring[w] < 0:
+                    ring[w] = level
+                    nxt.append(w)
+        frontier = nxt
+    print("  ring: vertices; kappa2 in [-5.5, -1] before -> after; integrated kappa2 before -> after; "
+          "max |kappa2 change|, rms kappa1/kappa2 change")
+    for r in list(range(0, 8)) + [8]:
+        sel = ring == r if r < 8 else ring >= 8
+        if not sel.any():
+            continue
+        band_b = sel & (before >= -5.5) & (before <= -1)
+        band_a = sel & (after >= -5.5) & (after <= -1)
+        change = np.abs(after[sel] - before[sel])
+        print(f"  {'>=8' if r == 8 else r:>3}: {int(sel.sum()):5d}; {int(band_b.sum()):4d} -> {int(band_a.sum()):4d}; "
+              f"{float(areas[sel] @ before[sel]):8.4f} -> {float(areas[sel] @ after[sel]):8.4f}; "
+              f"{change.max():7.3f}, rms {np.sqrt(np.mean(change ** 2)):.3f}")
 
 
 if __name__ == "__main__":

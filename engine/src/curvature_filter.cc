@@ -23,6 +23,37 @@ Eigen::VectorXd CurvatureTargets::Interleaved() const {
   return out;
 }
 
+Eigen::VectorXd CurvatureTargets::InterleavedUpper() const {
+  if (!bounded()) return {};
+  Eigen::VectorXd out(2 * kappa1_upper.size());
+  for (Eigen::Index v = 0; v < kappa1_upper.size(); ++v) {
+    out[2 * v] = kappa1_upper[v];
+    out[2 * v + 1] = kappa2_upper[v];
+  }
+  return out;
+}
+
+Eigen::ArrayXd CurvatureTargets::SquaredDistance(const CurvatureTargets& curvatures) const {
+  // Point targets: the same expression as before intervals existed, so sigma is unchanged to
+  // the last bit.
+  if (!bounded()) {
+    return (kappa1 - curvatures.kappa1).array().square() + (kappa2 - curvatures.kappa2).array().square();
+  }
+  const CurvatureTargets nearest = NearestTo(curvatures);
+  return (nearest.kappa1 - curvatures.kappa1).array().square() +
+         (nearest.kappa2 - curvatures.kappa2).array().square();
+}
+
+CurvatureTargets CurvatureTargets::NearestTo(const CurvatureTargets& curvatures) const {
+  if (!bounded()) return {kappa1, kappa2};
+  CurvatureTargets out{curvatures.kappa1, curvatures.kappa2};
+  for (Eigen::Index v = 0; v < kappa1.size(); ++v) {
+    out.kappa1[v] = std::clamp(out.kappa1[v], kappa1[v], kappa1_upper[v]);
+    out.kappa2[v] = std::clamp(out.kappa2[v], kappa2[v], kappa2_upper[v]);
+  }
+  return out;
+}
+
 CurvatureTargets MeshCurvatureTargets(const Mesh& mesh, double radius) {
   CurvatureOptions options;
   options.radius = radius * AverageOneRingRadius(mesh);
@@ -74,6 +105,9 @@ void ApplyCurvatureFilter(const Mesh& mesh, const CurvatureFilter& filter, Curva
   if (targets.kappa1.size() != n || targets.kappa2.size() != n) {
     throw Error(filter.label, fmt::format("targets for {} vertices on a mesh of {}", targets.kappa1.size(), n));
   }
+  if (targets.bounded()) {
+    throw Error(filter.label, "the targets are already intervals: a clamp with as_bound must be the last filter");
+  }
   const std::vector<int> written = Written(filter, n);
   Eigen::VectorXd& k1 = targets.kappa1;
   Eigen::VectorXd& k2 = targets.kappa2;
@@ -97,9 +131,31 @@ void ApplyCurvatureFilter(const Mesh& mesh, const CurvatureFilter& filter, Curva
     const double lo = filter.min.value_or(-std::numeric_limits<double>::infinity());
     const double hi = filter.max.value_or(std::numeric_limits<double>::infinity());
     if (lo > hi) throw Error(filter.label, fmt::format("min {} is above max {}", lo, hi));
-    for (int v : written) {
-      k1[v] = std::clamp(k1[v], lo, hi);
-      k2[v] = std::clamp(k2[v], lo, hi);
+    if (!filter.as_bound) {
+      for (int v : written) {
+        k1[v] = std::clamp(k1[v], lo, hi);
+        k2[v] = std::clamp(k2[v], lo, hi);
+      }
+    } else {
+      // Vertices outside the region keep their point targets: intervals of zero width.
+      targets.kappa1_upper = k1;
+      targets.kappa2_upper = k2;
+      // A target beyond a bound is pinned to it; one inside may move towards the bounds given
+      // but not away from them (a missing bound is infinite, so that end stays at the target).
+      auto bound = [&](double t, double& lower, double& upper) {
+        if (t < lo) {
+          lower = upper = lo;
+        } else if (t > hi) {
+          lower = upper = hi;
+        } else {
+          lower = std::isfinite(lo) ? lo : t;
+          upper = std::isfinite(hi) ? hi : t;
+        }
+      };
+      for (int v : written) {
+        bound(k1[v], k1[v], targets.kappa1_upper[v]);
+        bound(k2[v], k2[v], targets.kappa2_upper[v]);
+      }
     }
   } else if (type == "cross_scale") {
     if (!(filter.radius > 0)) throw Error(filter.label, "the radius must be positive");
@@ -140,9 +196,20 @@ void ApplyCurvatureFilter(const Mesh& mesh, const CurvatureFilter& filter, Curva
 
 CurvatureTargets ApplyCurvatureFilters(const Mesh& mesh, const std::vector<CurvatureFilter>& filters,
                                        CurvatureTargets targets) {
-  for (const CurvatureFilter& filter : filters) ApplyCurvatureFilter(mesh, filter, targets);
+  const CurvatureFilter* bounding = nullptr;
+  for (const CurvatureFilter& filter : filters) {
+    if (bounding) {
+      throw Error(filter.label, fmt::format("comes after {}, a clamp with as_bound, which must be the last filter",
+                                            bounding->label));
+    }
+    ApplyCurvatureFilter(mesh, filter, targets);
+    if (targets.bounded()) bounding = &filter;
+  }
   for (Eigen::Index v = 0; v < targets.kappa1.size(); ++v) {
     if (targets.kappa1[v] < targets.kappa2[v]) std::swap(targets.kappa1[v], targets.kappa2[v]);
+    if (targets.bounded() && targets.kappa1_upper[v] < targets.kappa2_upper[v]) {
+      std::swap(targets.kappa1_upper[v], targets.kappa2_upper[v]);
+    }
   }
   return targets;
 }

@@ -52,8 +52,9 @@ CurvatureFilter ParseFilter(const Entry& entry, const Mesh& mesh, const std::str
     if (entry.Has("kappa2")) f.negate2 = entry.Child("kappa2").Boolean();
     if (!f.negate1 && !f.negate2) entry.Fail("give \"kappa1\": true and/or \"kappa2\": true");
   } else if (f.type == "clamp") {
-    allow({"min", "max"});
+    allow({"min", "max", "as_bound"});
     if (!entry.Has("min") && !entry.Has("max")) entry.Fail("give 'min' and/or 'max'");
+    if (entry.Has("as_bound")) f.as_bound = entry.Child("as_bound").Boolean();
     if (entry.Has("min")) f.min = entry.Child("min").Number();
     if (entry.Has("max")) f.max = entry.Child("max").Number();
     if (f.min && f.max && *f.min > *f.max) entry.Fail(fmt::format("min {} is above max {}", *f.min, *f.max));
@@ -88,6 +89,11 @@ std::vector<CurvatureFilter> ParseFilters(const Entry& list, const Mesh& mesh, c
   std::vector<CurvatureFilter> filters;
   for (size_t k = 0; k < list.value().size(); ++k) {
     filters.push_back(ParseFilter(list.Element(k), mesh, prefix, k));
+    // Refused here too, so that the message names the file before any curvature is computed.
+    if (k > 0 && filters[k - 1].type == "clamp" && filters[k - 1].as_bound) {
+      list.Element(k).Fail(fmt::format("comes after {}, a clamp with as_bound, which must be the last filter",
+                                       filters[k - 1].label));
+    }
   }
   return filters;
 }

@@ -19,9 +19,12 @@ namespace formwork {
 
 namespace {
 
-// Numerator or denominator of (3.23): sum_i A_vi [(a1 - b1)^2 + (a2 - b2)^2].
-double WeightedSquaredDistance(const Eigen::VectorXd& areas, const CurvatureTargets& a, const CurvatureTargets& b) {
-  return (areas.array() * ((a.kappa1 - b.kappa1).array().square() + (a.kappa2 - b.kappa2).array().square())).sum();
+// Numerator or denominator of (3.23): sum_i A_vi [d1^2 + d2^2], d_j the distance of the
+// curvature kappa_j to target j (|kappa_j - kappa-hat_j| for a point target; for an interval
+// of a bound clamp its distance to the interval, as the curvature energy measures it).
+double WeightedSquaredDistance(const Eigen::VectorXd& areas, const CurvatureTargets& targets,
+                               const CurvatureTargets& curvatures) {
+  return (areas.array() * targets.SquaredDistance(curvatures)).sum();
 }
 
 // Radius of B in the mesh's length units for a layer radius in one-ring radii.
@@ -105,6 +108,7 @@ DeformationSetup CurvatureDeformationSetup(const Mesh& mesh, const CurvatureProc
     c.type = "curvature";
     c.label = fmt::format("curvature targets at scale {}", layer.radius);
     c.element_targets = targets[k].Interleaved();
+    c.element_upper_targets = targets[k].InterleavedUpper();  // empty for point targets
     c.scale = edge > 0 ? AbsoluteRadius(mesh, layer.radius) / edge : 0.0;
     c.weight = layer.weight;
     setup.constraints.push_back(std::move(c));
@@ -136,10 +140,16 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
     // denominator and 99 % of what was left after the solve.
     const std::vector<bool> frozen = FrozenCurvatures(mesh, spec.fixed, AbsoluteRadius(mesh, layer.radius));
     int count = 0;
+    CurvatureTargets& t = targets.back();
     for (size_t v = 0; v < frozen.size(); ++v) {
       if (!frozen[v]) continue;
-      targets.back().kappa1[static_cast<Eigen::Index>(v)] = originals.back().kappa1[static_cast<Eigen::Index>(v)];
-      targets.back().kappa2[static_cast<Eigen::Index>(v)] = originals.back().kappa2[static_cast<Eigen::Index>(v)];
+      const Eigen::Index i = static_cast<Eigen::Index>(v);
+      t.kappa1[i] = originals.back().kappa1[i];
+      t.kappa2[i] = originals.back().kappa2[i];
+      if (t.bounded()) {
+        t.kappa1_upper[i] = t.kappa1[i];
+        t.kappa2_upper[i] = t.kappa2[i];
+      }
       ++count;
     }
     frozen_counts.push_back(count);
@@ -272,12 +282,20 @@ CurvatureProcessingResult ProcessCurvature(const Mesh& mesh, const CurvatureProc
     initial += WeightedSquaredDistance(areas, o.targets, o.original);
     o.original1 = ComputeCurvatureStatistics(o.original.kappa1, areas);
     o.original2 = ComputeCurvatureStatistics(o.original.kappa2, areas);
-    o.target1 = ComputeCurvatureStatistics(o.targets.kappa1, areas);
-    o.target2 = ComputeCurvatureStatistics(o.targets.kappa2, areas);
+    // For intervals, "the target" is the point of each interval nearest the original: what the
+    // solve has to move the surface to, and for a one-sided bound clamp the plain clamp's target.
+    const CurvatureTargets effective = o.targets.NearestTo(o.original);
+    o.target1 = ComputeCurvatureStatistics(effective.kappa1, areas);
+    o.target2 = ComputeCurvatureStatistics(effective.kappa2, areas);
+    if (o.targets.bounded()) {
+      o.lower1 = ComputeCurvatureStatistics(o.targets.kappa1, areas);
+      o.lower2 = ComputeCurvatureStatistics(o.targets.kappa2, areas);
+      o.upper1 = ComputeCurvatureStatistics(o.targets.kappa1_upper, areas);
+      o.upper2 = ComputeCurvatureStatistics(o.targets.kappa2_upper, areas);
+    }
     o.achieved1 = ComputeCurvatureStatistics(o.achieved.kappa1, areas);
     o.achieved2 = ComputeCurvatureStatistics(o.achieved.kappa2, areas);
-    const Eigen::VectorXd error = ((o.targets.kappa1 - o.achieved.kappa1).array().square() +
-                                   (o.targets.kappa2 - o.achieved.kappa2).array().square()).sqrt();
+    const Eigen::VectorXd error = o.targets.SquaredDistance(o.achieved).sqrt().matrix();
     o.error = ComputeCurvatureStatistics(error, areas);
     result.layers.push_back(std::move(o));
   }
@@ -319,15 +337,19 @@ nlohmann::json CurvatureProcessingResult::ToJson() const {
   }
   json["layers"] = nlohmann::json::array();
   for (const CurvatureLayerOutcome& o : layers) {
-    json["layers"].push_back(
-        {{"radius", o.radius},
-         {"weight", o.weight},
-         {"sigma", number(o.sigma)},
-         {"frozen", o.frozen},
-         {"original", {{"kappa1", o.original1.ToJson()}, {"kappa2", o.original2.ToJson()}}},
-         {"target", {{"kappa1", o.target1.ToJson()}, {"kappa2", o.target2.ToJson()}}},
-         {"achieved", {{"kappa1", o.achieved1.ToJson()}, {"kappa2", o.achieved2.ToJson()}}},
-         {"error", o.error.ToJson()}});
+    nlohmann::json layer = {{"radius", o.radius},
+                            {"weight", o.weight},
+                            {"sigma", number(o.sigma)},
+                            {"frozen", o.frozen},
+                            {"original", {{"kappa1", o.original1.ToJson()}, {"kappa2", o.original2.ToJson()}}},
+                            {"target", {{"kappa1", o.target1.ToJson()}, {"kappa2", o.target2.ToJson()}}},
+                            {"achieved", {{"kappa1", o.achieved1.ToJson()}, {"kappa2", o.achieved2.ToJson()}}},
+                            {"error", o.error.ToJson()}};
+    if (o.targets.bounded()) {
+      layer["target_lower"] = {{"kappa1", o.lower1.ToJson()}, {"kappa2", o.lower2.ToJson()}};
+      layer["target_upper"] = {{"kappa1", o.upper1.ToJson()}, {"kappa2", o.upper2.ToJson()}};
+    }
+    json["layers"].push_back(std::move(layer));
   }
   return json;
 }

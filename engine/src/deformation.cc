@@ -164,6 +164,7 @@ void AddDeformationTerms(EnergyProblem& builder, const Mesh& reference_in, const
       parameters["scale"] = c.scale;
       EnergySelection selection;
       selection.targets_per_element = &c.element_targets;
+      if (c.element_upper_targets.size() > 0) selection.upper_targets_per_element = &c.element_upper_targets;
       builder.Add(c.label, CreateBlock(registry, "energy.curvature", parameters, c.label), selection);
       continue;
     }

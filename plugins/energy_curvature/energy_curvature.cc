@@ -3,6 +3,8 @@
 //   E_pc = sum_i A_vi [(kappa'_1,i - kappa_1,i)^2 + (kappa'_2,i - kappa_2,i)^2],
 // with the curvatures from the Cohen-Steiner-Morvan tensor (3.13) over the barycentric region
 // or a larger union of barycentric regions, and the analytic derivatives of Appendix A.1.2.
+// Targets may also be intervals (a clamp used as a bound, 3.6): then each difference is the
+// distance of kappa'_j,i to its interval, zero inside.
 #include <ceres/cost_function.h>
 #include <ceres/problem.h>
 
@@ -27,15 +29,43 @@ namespace {
 
 constexpr const char* kId = "energy.curvature";
 
+// A vertex's target: a point (kappa-hat_1, kappa-hat_2), or with `interval` the intervals
+// [target[j], upper[j]].
+struct VertexTarget {
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();
+  Eigen::Vector2d upper = Eigen::Vector2d::Zero();
+  bool interval = false;
+};
+
 // The residual of vertex i from its tensor value: r = scale (kappa'_1 - kappa_1, kappa'_2 -
 // kappa_2) and, if `jacobian` is given, the 2 x 3 row-major block of each local vertex l at
-// jacobian + 6 l (null entries of `blocks` are skipped). False where r is not finite.
-bool CurvatureResidual(const CurvatureTensorValue& value, const Eigen::Vector2d& target, double scale,
+// jacobian + 6 l (null entries of `blocks` are skipped). For an interval target r_j = scale
+// (kappa'_j - clamp(kappa'_j, lower_j, upper_j)), the signed distance to the interval, whose
+// derivative is kappa'_j's outside and zero inside (r_j^2 is continuously differentiable
+// across the ends, which is what Gauss-Newton needs). False where r is not finite.
+bool CurvatureResidual(const CurvatureTensorValue& value, const VertexTarget& target, double scale,
                        UmbilicDerivative umbilic, CylindricDerivative cylindric, int num_vertices,
                        double* residuals, double* const* blocks) {
   const PrincipalCurvatures pc = SelectPrincipalCurvatures(value.tensor, value.normal);
-  residuals[0] = scale * (pc.kappa1 - target[0]);
-  residuals[1] = scale * (pc.kappa2 - target[1]);
+  // Row factors of the Jacobian: 1, or 0 where a curvature is inside its interval.
+  double active[2] = {1.0, 1.0};
+  if (!target.interval) {
+    residuals[0] = scale * (pc.kappa1 - target.target[0]);
+    residuals[1] = scale * (pc.kappa2 - target.target[1]);
+  } else {
+    const double kappa[2] = {pc.kappa1, pc.kappa2};
+    for (int j = 0; j < 2; ++j) {
+      double nearest = kappa[j];
+      if (kappa[j] < target.target[j]) {
+        nearest = target.target[j];
+      } else if (kappa[j] > target.upper[j]) {
+        nearest = target.upper[j];
+      } else {
+        active[j] = 0.0;
+      }
+      residuals[j] = scale * (kappa[j] - nearest);
+    }
+  }
   // Non-finite input (a solver probing a wild step) is reported as a failed evaluation, which
   // makes Ceres reject the step instead of propagating NaN.
   if (!std::isfinite(residuals[0]) || !std::isfinite(residuals[1])) return false;
@@ -45,8 +75,8 @@ bool CurvatureResidual(const CurvatureTensorValue& value, const Eigen::Vector2d&
     double* jacobian = blocks[l];  // 2 x 3 row-major
     for (int c = 0; c < 3; ++c) {
       const Eigen::Vector2d d = PrincipalCurvatureDerivative(pc, value.derivatives[3 * l + c], umbilic, cylindric);
-      jacobian[c] = scale * d[0];
-      jacobian[3 + c] = scale * d[1];
+      jacobian[c] = active[0] * scale * d[0];
+      jacobian[3 + c] = active[1] * scale * d[1];
     }
   }
   return true;
@@ -75,7 +105,7 @@ class SharedCurvature final : public SharedQuantities {
     std::vector<int> vertices;  // global, the stencil's order
     std::vector<FaceTerm> faces;
     std::vector<EdgeTerm> edges;
-    Eigen::Vector2d target;
+    VertexTarget target;
     double scale = 1;
     UmbilicDerivative umbilic = UmbilicDerivative::kTangentAverage;
     CylindricDerivative cylindric = CylindricDerivative::kTrace;
@@ -87,7 +117,7 @@ class SharedCurvature final : public SharedQuantities {
         face_index_(), edge_index_() {}
 
   // Adds the term of one stencil; returns its index (the cost function's handle).
-  int Add(const CurvatureStencil& stencil, const Eigen::Vector2d& target, double scale,
+  int Add(const CurvatureStencil& stencil, const VertexTarget& target, double scale,
           UmbilicDerivative umbilic, CylindricDerivative cylindric) {
     Term term;
     term.vertices = stencil.vertices;
@@ -378,7 +408,7 @@ thread_local std::vector<Eigen::Matrix3d> SharedCurvature::raw_;
 // parameters, as it always did; both give the same values to rounding.
 class CurvatureCost final : public ceres::CostFunction {
  public:
-  CurvatureCost(CurvatureStencil stencil, const Eigen::Vector2d& target, double scale,
+  CurvatureCost(CurvatureStencil stencil, const VertexTarget& target, double scale,
                 UmbilicDerivative umbilic, CylindricDerivative cylindric,
                 std::shared_ptr<const SharedCurvature> shared, int term)
       : stencil_(std::move(stencil)), target_(target), scale_(scale), umbilic_(umbilic),
@@ -408,7 +438,7 @@ class CurvatureCost final : public ceres::CostFunction {
 
  private:
   CurvatureStencil stencil_;
-  Eigen::Vector2d target_;
+  VertexTarget target_;
   double scale_;
   UmbilicDerivative umbilic_;
   CylindricDerivative cylindric_;
@@ -432,6 +462,22 @@ class CurvatureEnergy final : public EnergyBlock {
       throw Error(kId, "curvature targets need 2 values per vertex (kappa1, kappa2 interleaved), "
                        "got " + std::to_string(given->size()) + " for " + std::to_string(n) +
                        " vertices");
+    }
+    const Eigen::VectorXd* upper = context.selection.upper_targets_per_element;
+    if (upper) {
+      if (!given) throw Error(kId, "upper curvature targets without lower ones (targets_per_element)");
+      if (upper->size() != given->size()) {
+        throw Error(kId, "upper curvature targets have " + std::to_string(upper->size()) + " values for " +
+                             std::to_string(given->size()) + " lower ones");
+      }
+      for (Eigen::Index k = 0; k < upper->size(); ++k) {
+        // (also refuses NaN)
+        if (!((*upper)[k] >= (*given)[k])) {
+          throw Error(kId, "vertex " + std::to_string(k / 2) + ": upper target of kappa" + std::to_string(k % 2 + 1) +
+                               " (" + std::to_string((*upper)[k]) + ") is below the lower one (" +
+                               std::to_string((*given)[k]) + ")");
+        }
+      }
     }
     if (context.vertex_weights && context.vertex_weights->size() != n) {
       throw Error(kId, "vertex weights have " + std::to_string(context.vertex_weights->size()) +
@@ -467,9 +513,13 @@ class CurvatureEnergy final : public EnergyBlock {
       // is meaningful and the energy is still zero at the identity.
       if (!(w > 0)) continue;
       CurvatureStencil stencil = BuildCurvatureStencil(reference, v, regions[v]);
-      const Eigen::Vector2d target =
-          given ? Eigen::Vector2d((*given)[2 * v], (*given)[2 * v + 1])
-                : Eigen::Vector2d(rest.kappa1[v], rest.kappa2[v]);
+      VertexTarget target;
+      target.target = given ? Eigen::Vector2d((*given)[2 * v], (*given)[2 * v + 1])
+                            : Eigen::Vector2d(rest.kappa1[v], rest.kappa2[v]);
+      if (upper) {
+        target.upper = Eigen::Vector2d((*upper)[2 * v], (*upper)[2 * v + 1]);
+        target.interval = true;
+      }
       std::vector<double*> blocks;
       blocks.reserve(stencil.vertices.size());
       for (int g : stencil.vertices) blocks.push_back(context.positions + 3 * g);
@@ -502,7 +552,8 @@ void Register(PluginRegistrar& registrar) {
       "(kappa'_2 - kappa_2)^2], curvatures from the Cohen-Steiner-Morvan tensor (3.13) over the "
       "barycentric region (scale 0) or the union of barycentric regions within scale x the mean "
       "edge length; targets are the reference's curvatures at that scale or given per-vertex "
-      "targets. Analytic derivatives by the three cases of Appendix A.1.2. Scale invariant.";
+      "targets, points or intervals (upper_targets_per_element: the distance to the interval, "
+      "zero inside). Analytic derivatives by the three cases of Appendix A.1.2. Scale invariant.";
   ParameterSpec weight;
   weight.name = "weight";
   weight.type = ParameterType::kDouble;

@@ -61,7 +61,8 @@ struct Built {
 };
 
 Built Build(const Mesh& reference, Positions* positions, bool cached,
-            const ParameterValues& curvature, double conformal_weight = 0) {
+            const ParameterValues& curvature, double conformal_weight = 0,
+            const EnergySelection& selection = {}) {
   Built built;
   ceres::Problem::Options options;
   if (cached) {
@@ -76,6 +77,7 @@ Built Build(const Mesh& reference, Positions* positions, bool cached,
   if (conformal_weight > 0) {
     MakeBlock("energy.conformal", {{"weight", conformal_weight}})->AddResiduals(context, built.problem.get());
   }
+  context.selection = selection;
   MakeBlock("energy.curvature", curvature)->AddResiduals(context, built.problem.get());
   return built;
 }
@@ -141,6 +143,45 @@ TEST(EnergyCurvatureCache, CachedEvaluationsMatchUncachedAndFollowTheNewPoint) {
       refreshes = cached.cache->refreshes();
     }
   }
+}
+
+// Interval targets (a bound clamp) through the shared tensors: the same residuals and Jacobians,
+// zero rows included, as without the cache.
+TEST(EnergyCurvatureCache, CachedIntervalTargetsMatchUncached) {
+  const Mesh reference = MakeTorus(1.0, 0.4, 24, 12);
+  Positions plain_x = reference.positions() +
+                      RandomDisplacement(reference.num_vertices(), 0.2 * AverageEdgeLength(reference), 21);
+  Positions cached_x = plain_x;
+  Mesh moved = reference;
+  moved.SetPositions(plain_x);
+  const PrincipalCurvatureField now = EstimatePrincipalCurvatures(moved);
+  const int n = reference.num_vertices();
+  // Alternately below, inside and above by 0.3 / length.
+  Eigen::VectorXd lower(2 * n), upper(2 * n);
+  for (int v = 0; v < n; ++v) {
+    const double kappa[2] = {now.kappa1[v], now.kappa2[v]};
+    for (int j = 0; j < 2; ++j) {
+      const double offset = ((v + j) % 3 - 1) * 0.6;  // -0.6, 0, 0.6
+      lower[2 * v + j] = kappa[j] - 0.3 + offset;
+      upper[2 * v + j] = kappa[j] + 0.3 + offset;
+    }
+  }
+  EnergySelection selection;
+  selection.targets_per_element = &lower;
+  selection.upper_targets_per_element = &upper;
+  Built plain = Build(reference, &plain_x, false, {{"weight", 0.7}}, 0, selection);
+  Built cached = Build(reference, &cached_x, true, {{"weight", 0.7}}, 0, selection);
+  const Values a = EvaluateAll(*plain.problem);
+  const Values b = EvaluateAll(*cached.problem);
+  int zero = 0;
+  for (double r : a.residuals) zero += r == 0.0 ? 1 : 0;
+  std::printf("interval targets, cached - uncached: residuals %.2e, Jacobian %.2e; %d of %zu residuals zero\n",
+              RelativeDifference(b.residuals, a.residuals), RelativeDifference(b.jacobian.values, a.jacobian.values),
+              zero, a.residuals.size());
+  EXPECT_EQ(zero, 2 * n / 3);
+  EXPECT_LE(RelativeDifference(b.residuals, a.residuals), 1e-12);
+  EXPECT_LE(RelativeDifference(b.jacobian.values, a.jacobian.values), 1e-12);
+  EXPECT_EQ(cached.cache->misses(), 0);
 }
 
 // A cost function evaluated on parameters other than the prepared point (what GradientChecker

@@ -469,5 +469,152 @@ TEST(EnergyCurvature, LevenbergMarquardtRestoresCurvatures) {
   EXPECT_LT(final_energy, 1e-8 * initial);
 }
 
+// Interval targets [lower, upper] (a clamp used as a bound, 3.6): per vertex and curvature,
+// below, inside or above its interval at the deformed positions, with margins of 0.2 / length
+// so that the probes stay away from the ends where the residual's derivative jumps.
+struct IntervalTargets {
+  Eigen::VectorXd lower, upper;
+  int below = 0, inside = 0, above = 0;  // counts over both curvatures
+};
+
+IntervalTargets IntervalsAround(const Mesh& reference, const Positions& deformed) {
+  Mesh moved = reference;
+  moved.SetPositions(deformed);
+  const PrincipalCurvatureField now = EstimatePrincipalCurvatures(moved);
+  const int n = reference.num_vertices();
+  IntervalTargets t;
+  t.lower.resize(2 * n);
+  t.upper.resize(2 * n);
+  for (int v = 0; v < n; ++v) {
+    const double kappa[2] = {now.kappa1[v], now.kappa2[v]};
+    for (int j = 0; j < 2; ++j) {
+      const int k = 2 * v + j;
+      switch ((v + j) % 3) {
+        case 0:  // kappa below the interval: residual kappa - lower
+          t.lower[k] = kappa[j] + 0.2;
+          t.upper[k] = kappa[j] + 0.7;
+          ++t.below;
+          break;
+        case 1:  // inside: zero residual, zero derivative
+          t.lower[k] = kappa[j] - 0.2;
+          t.upper[k] = kappa[j] + 0.2;
+          ++t.inside;
+          break;
+        default:  // above: residual kappa - upper
+          t.lower[k] = kappa[j] - 0.9;
+          t.upper[k] = kappa[j] - 0.2;
+          ++t.above;
+      }
+    }
+  }
+  return t;
+}
+
+std::unique_ptr<Blocks> AddIntervalBlocks(const Mesh& reference, Positions* positions, const IntervalTargets& t,
+                                          const ParameterValues& given = {}) {
+  auto blocks = std::make_unique<Blocks>();
+  EnergyContext context;
+  context.reference = &reference;
+  context.positions = positions->data();
+  context.selection.targets_per_element = &t.lower;
+  context.selection.upper_targets_per_element = &t.upper;
+  MakeBlock(given)->AddResiduals(context, &blocks->problem);
+  blocks->problem.GetResidualBlocks(&blocks->ids);
+  return blocks;
+}
+
+TEST(EnergyCurvature, IntervalTargetsCostTheDistanceToTheInterval) {
+  const Mesh reference = Perturbed(MakeTorus(1.0, 0.4, 18, 10), 0.05, 11);
+  Positions deformed = reference.positions() + RandomDisplacement(reference.num_vertices(), 0.03, 12);
+  const IntervalTargets t = IntervalsAround(reference, deformed);
+  const Eigen::VectorXd areas = BarycentricVertexAreas(reference);
+  // Below or above by 0.2 each: E = sum over those of A_v 0.2^2.
+  double expected = 0;
+  for (int v = 0; v < reference.num_vertices(); ++v) {
+    for (int j = 0; j < 2; ++j) expected += (v + j) % 3 == 1 ? 0.0 : areas[v] * 0.04;
+  }
+  auto blocks = AddIntervalBlocks(reference, &deformed, t, {{"weight", 0.5}});
+  double cost = 0;
+  std::vector<double> residuals;
+  ASSERT_TRUE(blocks->problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &residuals, nullptr, nullptr));
+  std::printf("interval targets: E = %.10e, expected %.10e (%d below, %d inside, %d above)\n", 2 * cost / 0.5,
+              expected, t.below, t.inside, t.above);
+  EXPECT_NEAR(2 * cost, 0.5 * expected, 1e-9 * expected);
+  for (int v = 0; v < reference.num_vertices(); ++v) {
+    for (int j = 0; j < 2; ++j) {
+      const double r = residuals[2 * v + j] / std::sqrt(0.5 * areas[v]);
+      const double want = (v + j) % 3 == 0 ? -0.2 : (v + j) % 3 == 1 ? 0.0 : 0.2;
+      EXPECT_NEAR(r, want, 1e-9) << v << " " << j;
+    }
+  }
+  // Zero-width intervals are the point targets, to the last bit.
+  const Eigen::VectorXd points = t.lower;
+  const Evaluation with_points = Evaluate(reference, deformed, {}, &points);
+  Positions same = deformed;
+  IntervalTargets zero_width = t;
+  zero_width.upper = t.lower;
+  auto zero = AddIntervalBlocks(reference, &same, zero_width);
+  double zero_cost = 0;
+  ASSERT_TRUE(zero->problem.Evaluate(ceres::Problem::EvaluateOptions(), &zero_cost, nullptr, nullptr, nullptr));
+  EXPECT_EQ(2 * zero_cost, with_points.energy);
+  // Bad input: one line naming the vertex; a wrong size.
+  IntervalTargets crossed = t;
+  crossed.upper[7] = crossed.lower[7] - 1.0;
+  try {
+    AddIntervalBlocks(reference, &same, crossed);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 3: upper target of kappa2"), std::string::npos) << e.what();
+  }
+  IntervalTargets short_upper = t;
+  short_upper.upper.conservativeResize(t.upper.size() - 2);
+  EXPECT_THROW(AddIntervalBlocks(reference, &same, short_upper), Error);
+}
+
+// The interval residual's Jacobian against central differences (GradientChecker), below, inside
+// (zero) and above the interval, at generic points of a randomly deformed torus.
+TEST(EnergyCurvature, IntervalJacobianMatchesFiniteDifferences) {
+  const Mesh reference = Perturbed(MakeTorus(1.0, 0.4, 18, 10), 0.1, 7);
+  Positions deformed = reference.positions() +
+                       RandomDisplacement(reference.num_vertices(), 0.2 * AverageEdgeLength(reference), 8);
+  const IntervalTargets t = IntervalsAround(reference, deformed);
+  auto blocks = AddIntervalBlocks(reference, &deformed, t, {{"weight", 0.7}});
+  ASSERT_EQ(static_cast<int>(blocks->ids.size()), reference.num_vertices());
+  double worst[3] = {0, 0, 0};   // normwise row error: below, inside, above
+  double inside_norm = 0;        // the largest analytic or numeric gradient inside
+  for (size_t i = 0; i < blocks->ids.size(); ++i) {
+    const ceres::CostFunction* cost = blocks->problem.GetCostFunctionForResidualBlock(blocks->ids[i]);
+    const std::vector<double*> parameters = ParametersOf(blocks->problem, blocks->ids[i]);
+    const Check check = ProbeBlock(cost, parameters);
+    ASSERT_TRUE(check.evaluated);
+    for (int j = 0; j < 2; ++j) {
+      const int where = static_cast<int>((i + j) % 3);
+      worst[where] = std::max(worst[where], check.row_error[j]);
+    }
+    // Inside, both Jacobians are zero: the check above sees 0 / 0; measure the numbers.
+    std::vector<const double*> p(parameters.begin(), parameters.end());
+    ceres::GradientChecker::ProbeResults results;
+    ceres::NumericDiffOptions options;
+    options.ridders_relative_initial_step_size = 1e-6;
+    const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+    ceres::GradientChecker checker(cost, no_manifolds, options);
+    checker.Probe(p.data(), 1e-6, &results);
+    for (int j = 0; j < 2; ++j) {
+      if ((i + j) % 3 != 1) continue;
+      for (size_t k = 0; k < results.jacobians.size(); ++k) {
+        inside_norm = std::max({inside_norm, results.jacobians[k].row(j).norm(),
+                                results.numeric_jacobians[k].row(j).norm()});
+      }
+    }
+  }
+  std::printf("interval targets, %zu blocks: worst normwise row error below %.2e, inside %.2e, above %.2e; "
+              "largest gradient inside %.2e\n",
+              blocks->ids.size(), worst[0], worst[1], worst[2], inside_norm);
+  EXPECT_LE(worst[0], 1e-6);
+  EXPECT_LE(worst[2], 1e-6);
+  EXPECT_EQ(worst[1], 0.0);
+  EXPECT_EQ(inside_norm, 0.0);
+}
+
 }  // namespace
 }  // namespace formwork

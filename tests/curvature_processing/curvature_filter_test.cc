@@ -90,6 +90,137 @@ TEST(CurvatureFilter, TwoSidedAndOneSidedClamp) {
   EXPECT_DOUBLE_EQ(two.kappa2.minCoeff(), -1.0);
 }
 
+TEST(CurvatureFilter, BoundClampTurnsTargetsIntoIntervals) {
+  Field field;  // kappa1 = 1 + x in [1, 2], kappa2 = -2 y in [-2, 0]
+  const int n = field.mesh.num_vertices();
+  // One-sided [-1, inf] as a bound: below -1 pinned to -1, above free down to -1, not up.
+  CurvatureTargets one = field.targets;
+  CurvatureFilter lower = Make("clamp");
+  lower.min = -1.0;
+  lower.as_bound = true;
+  ApplyCurvatureFilter(field.mesh, lower, one);
+  ASSERT_TRUE(one.bounded());
+  ASSERT_EQ(one.kappa1_upper.size(), n);
+  int pinned = 0, free = 0;
+  for (int v = 0; v < n; ++v) {
+    const double k1 = field.targets.kappa1[v], k2 = field.targets.kappa2[v];
+    EXPECT_EQ(one.kappa1[v], -1.0);  // every kappa1 is above -1: [-1, kappa1]
+    EXPECT_EQ(one.kappa1_upper[v], k1);
+    EXPECT_EQ(one.kappa2[v], -1.0);
+    EXPECT_EQ(one.kappa2_upper[v], std::max(k2, -1.0));
+    (k2 < -1.0 ? pinned : free)++;
+  }
+  EXPECT_GT(pinned, 10);
+  EXPECT_GT(free, 10);
+  // Upper bound 1.5: symmetric; both bounds: a target inside is free over [min, max].
+  CurvatureTargets upper = field.targets, both = field.targets;
+  CurvatureFilter high = Make("clamp");
+  high.max = 1.5;
+  high.as_bound = true;
+  ApplyCurvatureFilter(field.mesh, high, upper);
+  CurvatureFilter range = Make("clamp");
+  range.min = -1.0;
+  range.max = 1.5;
+  range.as_bound = true;
+  ApplyCurvatureFilter(field.mesh, range, both);
+  for (int v = 0; v < n; ++v) {
+    const double k1 = field.targets.kappa1[v], k2 = field.targets.kappa2[v];
+    EXPECT_EQ(upper.kappa1[v], std::min(k1, 1.5));
+    EXPECT_EQ(upper.kappa1_upper[v], 1.5);
+    EXPECT_EQ(upper.kappa2[v], k2);  // below 1.5: [kappa2, 1.5]
+    EXPECT_EQ(upper.kappa2_upper[v], 1.5);
+    EXPECT_EQ(both.kappa1[v], k1 > 1.5 ? 1.5 : -1.0);
+    EXPECT_EQ(both.kappa1_upper[v], 1.5);
+    EXPECT_EQ(both.kappa2[v], -1.0);
+    EXPECT_EQ(both.kappa2_upper[v], k2 < -1.0 ? -1.0 : 1.5);
+  }
+}
+
+TEST(CurvatureFilter, BoundClampDistanceIsZeroInsideAndRespectsTheRegion) {
+  Field field;
+  const int n = field.mesh.num_vertices();
+  CurvatureFilter lower = Make("clamp");
+  lower.min = -1.0;
+  lower.as_bound = true;
+  lower.restricted = true;
+  lower.region = SelectVerticesInSphere(field.mesh, Eigen::Vector3d(0, 1, 0), 0.5);
+  ASSERT_GT(lower.region.size(), 5u);
+  const CurvatureTargets t = ApplyCurvatureFilters(field.mesh, {lower}, field.targets);
+  ASSERT_TRUE(t.bounded());
+  std::vector<bool> in_region(n, false);
+  for (int v : lower.region) in_region[v] = true;
+  // The original curvatures are inside every interval (or at the bound's distance), and
+  // outside the region the intervals have zero width at the original values.
+  const Eigen::ArrayXd at_original = t.SquaredDistance(field.targets);
+  const CurvatureTargets nearest = t.NearestTo(field.targets);
+  for (int v = 0; v < n; ++v) {
+    const double k2 = field.targets.kappa2[v];
+    const double expected = in_region[v] && k2 < -1.0 ? (k2 + 1.0) * (k2 + 1.0) : 0.0;
+    EXPECT_NEAR(at_original[v], expected, 1e-15) << v;
+    EXPECT_EQ(nearest.kappa2[v], in_region[v] ? std::max(k2, -1.0) : k2);  // the plain clamp's target
+    if (!in_region[v]) {
+      EXPECT_EQ(t.kappa2[v], t.kappa2_upper[v]);
+      EXPECT_EQ(t.kappa1[v], t.kappa1_upper[v]);
+    }
+  }
+  // A curvature moved down inside [-1, kappa2] costs nothing; past -1 its distance to -1.
+  CurvatureTargets moved = field.targets;
+  for (int v : lower.region) moved.kappa2[v] = std::max(-1.0, moved.kappa2[v] - 0.1);
+  for (int v : lower.region) EXPECT_EQ(t.SquaredDistance(moved)[v], 0.0) << v;
+  moved.kappa2[lower.region[0]] = -1.25;
+  EXPECT_NEAR(t.SquaredDistance(moved)[lower.region[0]], 0.0625, 1e-15);
+  // Point targets: the same numbers as the squared differences.
+  const Eigen::ArrayXd point = field.targets.SquaredDistance(moved);
+  EXPECT_EQ(point[lower.region[0]],
+            std::pow(field.targets.kappa2[lower.region[0]] + 1.25, 2));
+}
+
+TEST(CurvatureFilter, NothingMayFollowABoundClamp) {
+  Field field;
+  CurvatureFilter bound = Make("clamp");
+  bound.label = "filters[0] (clamp)";
+  bound.min = -1.0;
+  bound.as_bound = true;
+  CurvatureFilter scale = Make("scale");
+  scale.label = "filters[1] (scale)";
+  scale.kappa1 = 2.0;
+  try {
+    ApplyCurvatureFilters(field.mesh, {bound, scale}, field.targets);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "filters[1] (scale): comes after filters[0] (clamp), a clamp with as_bound, which must be the last filter");
+  }
+  CurvatureTargets t = field.targets;
+  ApplyCurvatureFilter(field.mesh, bound, t);
+  EXPECT_THROW(ApplyCurvatureFilter(field.mesh, bound, t), Error);
+  // Filters before it are fine: their point targets become the intervals' free ends.
+  const CurvatureTargets scaled = ApplyCurvatureFilters(field.mesh, {scale, bound}, field.targets);
+  for (int v = 0; v < field.mesh.num_vertices(); ++v) {
+    EXPECT_EQ(scaled.kappa1_upper[v], 2.0 * field.targets.kappa1[v]);
+  }
+}
+
+TEST(CurvatureFilter, IntervalsAreOrderedByTheirEnds) {
+  // A saddle's pair negated: kappa1 = 1, kappa2 = -3 becomes (-1, 3); under a bound clamp
+  // [-2, inf] the intervals [-2, -1] and [-2, 3] are ordered so kappa1 gets the larger ends.
+  const Mesh grid = MakePlaneGrid(1.0, 1.0, 1, 1);
+  const int n = grid.num_vertices();
+  CurvatureTargets start{Eigen::VectorXd::Constant(n, 1.0), Eigen::VectorXd::Constant(n, -3.0)};
+  CurvatureFilter negate = Make("negate");
+  negate.negate1 = negate.negate2 = true;
+  CurvatureFilter bound = Make("clamp");
+  bound.min = -2.0;
+  bound.as_bound = true;
+  const CurvatureTargets t = ApplyCurvatureFilters(grid, {negate, bound}, start);
+  for (int v = 0; v < n; ++v) {
+    EXPECT_EQ(t.kappa1[v], -2.0);
+    EXPECT_EQ(t.kappa1_upper[v], 3.0);
+    EXPECT_EQ(t.kappa2[v], -2.0);
+    EXPECT_EQ(t.kappa2_upper[v], -1.0);
+  }
+}
+
 TEST(CurvatureFilter, EnhanceGrowsTheLargerMagnitudeByTheDifference) {
   Field field;
   CurvatureTargets t = field.targets;
@@ -285,6 +416,11 @@ TEST(CurvatureFilterFile, ParsesTheIssueExample) {
   EXPECT_EQ(spec.solver.max_iterations, 20);
   EXPECT_EQ(spec.sigma_tolerance, 0.002);
   EXPECT_EQ(spec.sigma_window, 4);
+  EXPECT_FALSE(spec.layers[0].filters[0].as_bound);
+  const auto bound = ParseCurvatureProcessingSpec(
+      nlohmann::json::parse(R"({"filters": [{"type": "scale", "kappa2": 2}, {"type": "clamp", "min": -5, "as_bound": true}]})"),
+      grid, "f.json");
+  EXPECT_TRUE(bound.layers[0].filters[1].as_bound);
 }
 
 TEST(CurvatureFilterFile, ErrorsNameTheFileAndTheEntry) {
@@ -297,6 +433,10 @@ TEST(CurvatureFilterFile, ErrorsNameTheFileAndTheEntry) {
             "f.json: filters[0].min: expected a number, got \"low\"");
   EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "clamp", "min": 3, "max": 1}]})"),
             "f.json: filters[0]: min 3 is above max 1");
+  EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "clamp", "min": -5, "as_bound": 1}]})"),
+            "f.json: filters[0].as_bound: expected true or false, got 1");
+  EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "clamp", "min": -5, "as_bound": true}, {"type": "scale", "kappa1": 2}]})"),
+            "f.json: filters[1]: comes after filters[0] (clamp), a clamp with as_bound, which must be the last filter");
   EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "bilateral", "sigma_spatial": -1}]})"),
             "f.json: filters[0].sigma_spatial: must be positive, got -1");
   EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "scale", "kappa1": 2, "region": {"box": {"min": [5, 5, 5], "max": [6, 6, 6]}}}]})")

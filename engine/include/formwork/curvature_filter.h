@@ -18,13 +18,32 @@
 
 namespace formwork {
 
-/// Per-vertex principal curvature targets, 1/length.
+/// Per-vertex principal curvature targets, 1/length: a point (kappa-hat_1, kappa-hat_2) per
+/// vertex, or, after a clamp with `as_bound`, an interval per curvature,
+/// [kappa1, kappa1_upper] and [kappa2, kappa2_upper], which the curvature energy and the score
+/// sigma (3.23) measure by the distance to the interval (zero inside).
 struct CurvatureTargets {
-  Eigen::VectorXd kappa1;  ///< `#V`, the larger target
-  Eigen::VectorXd kappa2;  ///< `#V`, the smaller target
+  Eigen::VectorXd kappa1;  ///< `#V`, the larger target (the interval's lower end if bounded)
+  Eigen::VectorXd kappa2;  ///< `#V`, the smaller target (the interval's lower end if bounded)
+  /// Empty for point targets; else `#V` each, the upper ends (>= kappa1, kappa2 elementwise).
+  Eigen::VectorXd kappa1_upper, kappa2_upper;
+
+  /// True when the targets are intervals (the upper ends are set).
+  bool bounded() const { return kappa1_upper.size() > 0; }
   /// `2 #V` interleaved (kappa1, kappa2) per vertex, the layout of energy.curvature's
-  /// selection.targets_per_element.
+  /// selection.targets_per_element (the lower ends if bounded).
   Eigen::VectorXd Interleaved() const;
+  /// `2 #V` interleaved upper ends, energy.curvature's selection.upper_targets_per_element;
+  /// empty for point targets.
+  Eigen::VectorXd InterleavedUpper() const;
+  /// Per vertex, d1^2 + d2^2 with d_j the distance of `curvatures`' kappa_j to target j: the
+  /// point's |kappa_j - kappa-hat_j|, or an interval's distance (zero inside). The summand of
+  /// eq. (3.12) and of both sums of (3.23) without the area. `curvatures` is point-valued,
+  /// `#V` like these targets.
+  Eigen::ArrayXd SquaredDistance(const CurvatureTargets& curvatures) const;
+  /// Per vertex and curvature, the point of the target nearest to `curvatures` (the target
+  /// itself for points, the curvature clamped to the interval otherwise); point-valued.
+  CurvatureTargets NearestTo(const CurvatureTargets& curvatures) const;
 };
 
 /// One filter of the list. Which fields count depends on `type`:
@@ -32,7 +51,11 @@ struct CurvatureTargets {
 /// - "constant": kappa_j -> value_j for the values given (`kappa1`, `kappa2`), e.g. kappa2 -> 0.
 /// - "negate": kappa_j -> -kappa_j for j in `negate1`, `negate2`, e.g. kappa2 -> -kappa2.
 /// - "clamp": both curvatures clamped to [`min`, `max`]; a missing bound is infinite, so
-///   {min: -5} is the one-sided clamp [-5, inf] of Fig. 3.23.
+///   {min: -5} is the one-sided clamp [-5, inf] of Fig. 3.23. With `as_bound` the bounds become
+///   inequalities instead of targets: each target t turns into an interval, for a lower bound m
+///   [m, m] if t < m and [m, t] otherwise (free to bend down to the bound, not up); for an
+///   upper bound M [M, M] if t > M and [t, M] otherwise; with both, [m, M] for t inside. Such a
+///   clamp must be the last filter of its list (ApplyCurvatureFilter refuses bounded targets).
 /// - "cross_scale": the input mesh's curvatures at the scale `radius` (multiples of the average
 ///   one-ring radius; the thesis uses 4) become the targets (Fig. 3.21). Reads the mesh, not the
 ///   targets of the filters before it.
@@ -56,6 +79,7 @@ struct CurvatureFilter {
   std::optional<double> value1, value2;           ///< constant values
   bool negate1 = false, negate2 = false;          ///< negate
   std::optional<double> min, max;                 ///< clamp bounds
+  bool as_bound = false;                          ///< clamp: bounds as inequalities
   double radius = 4;                              ///< cross_scale, one-ring radii
   double amount = 0.5;                            ///< enhance
   double sigma_spatial = 2, sigma_curvature = 0.5;  ///< bilateral
@@ -127,13 +151,19 @@ CurvatureTargets MeshCurvatureTargets(const Mesh& mesh, double radius);
 
 /// Applies one filter to `targets` (both `#V`) in place; `mesh` is the input mesh (positions
 /// for bilateral distances, curvatures for cross_scale). Throws formwork::Error naming
-/// `filter.label` for an unknown type or out-of-range vertex. Targets are left as the filter
-/// makes them (kappa1 may drop below kappa2); `ApplyCurvatureFilters` orders them at the end.
+/// `filter.label` for an unknown type or out-of-range vertex, and for targets that are already
+/// intervals (nothing may follow a clamp with `as_bound`: what scaling, averaging or negating
+/// an interval should mean is not defined). Targets are left as the filter makes them (kappa1
+/// may drop below kappa2); `ApplyCurvatureFilters` orders them at the end.
 void ApplyCurvatureFilter(const Mesh& mesh, const CurvatureFilter& filter, CurvatureTargets& targets);
 
 /// Runs `filters` in order on `start` and then orders each vertex's pair so that
 /// kappa1 >= kappa2: the energy matches the larger achieved curvature with kappa-hat_1, and a
-/// pair is realizable only in that order (kappa2 -> -kappa2 on a saddle swaps them).
+/// pair is realizable only in that order (kappa2 -> -kappa2 on a saddle swaps them). Intervals
+/// are ordered by their ends separately (kappa1 gets the larger lower and the larger upper
+/// end): for independent k_a in I_a and k_b in I_b, max(k_a, k_b) ranges over exactly that
+/// interval and min(k_a, k_b) over the other. Throws formwork::Error naming the filter if one
+/// follows a clamp with `as_bound`.
 CurvatureTargets ApplyCurvatureFilters(const Mesh& mesh, const std::vector<CurvatureFilter>& filters,
                                        CurvatureTargets start);
 

@@ -22,7 +22,10 @@ namespace formwork {
 /// The score of eq. (3.23):
 ///   sigma = 1 - sum_i A_vi |kappa-hat_i - kappa'_i|^2 / sum_i A_vi |kappa-hat_i - kappa_i|^2,
 /// with |.|^2 over both principal curvatures, kappa the original model's and kappa' the result's
-/// curvatures, A_vi the barycentric areas of the original model. 1 means the targets are met; 0
+/// curvatures, A_vi the barycentric areas of the original model. With interval targets (a clamp
+/// with as_bound) |kappa-hat_i - kappa_i| is the distance to the interval in both sums
+/// (CurvatureTargets::SquaredDistance), so vertices whose original curvature is inside count in
+/// the denominator with zero. 1 means the targets are met; 0
 /// that the result is as far from them as the original; negative, farther. Scale and sampling
 /// invariant. If the targets equal the original curvatures (an empty denominator) sigma is 1
 /// when the result also matches them, else -inf. All vectors `#V`.
@@ -43,8 +46,12 @@ struct CurvatureLayerOutcome {
   double weight = 1;
   double sigma = 0;   ///< eq. (3.23) for this layer
   CurvatureTargets original, targets, achieved;  ///< at this layer's scale
-  /// kappa1 and kappa2 statistics of each; error = |kappa-hat - kappa'| per vertex over both.
+  /// kappa1 and kappa2 statistics of each; error = |kappa-hat - kappa'| per vertex over both
+  /// (the distance to the intervals if bounded). For interval targets, target1/2 are of the
+  /// point of each interval nearest the original curvature (CurvatureTargets::NearestTo).
   CurvatureStatistics original1, original2, target1, target2, achieved1, achieved2, error;
+  /// Interval targets only: statistics of the lower and upper ends.
+  CurvatureStatistics lower1, lower2, upper1, upper2;
   /// Vertices whose curvature at this scale no solve can change (they and every vertex their
   /// tensor depends on are fixed): their targets are their original curvatures, whatever the
   /// filters asked, so they count in neither sum of sigma.
@@ -92,7 +99,8 @@ struct CurvatureProcessingResult {
 
   /// The report of `formwork curvature --report`: sigma, iterations, seconds, solve_seconds,
   /// solves, kept_solves, converged, termination, vertices, fixed, layers [{radius, weight, sigma,
-  /// frozen, original, target, achieved: {kappa1, kappa2: {min, max, mean, rms}}, error}],
+  /// frozen, original, target, achieved: {kappa1, kappa2: {min, max, mean, rms}}, error, and for
+  /// interval targets target_lower, target_upper}],
   /// final_cost, rounds [{iterations, sigma, seconds, kept, termination, sigma_trace}].
   nlohmann::json ToJson() const;
 };

@@ -61,6 +61,9 @@ struct DeformationConstraint {
   /// triangle_metric: per-face targets (layout of energy.triangle_metric); curvature: `2 #V`
   /// targets, kappa1 and kappa2 interleaved (layout of energy.curvature).
   Eigen::VectorXd element_targets;
+  /// curvature only: empty for point targets, else `2 #V` upper ends of interval targets
+  /// [element_targets, element_upper_targets] (energy.curvature's upper_targets_per_element).
+  Eigen::VectorXd element_upper_targets;
   /// curvature: radius of the region B in mean edge lengths of the reference (energy.curvature's
   /// "scale"); 0 is the barycentric region.
   double scale = 0;

@@ -30,6 +30,11 @@ struct EnergySelection {
   /// reference mesh's units); for per-element targets use `targets_per_element`.
   double target = 0;
   const Eigen::VectorXd* targets_per_element = nullptr;
+  /// Optional upper ends, in the layout of `targets_per_element`: each element's target is then
+  /// the interval [targets_per_element, upper_targets_per_element] and its residual the distance
+  /// to the interval (zero inside). Read by energy.curvature (interval targets of a bound
+  /// clamp, 3.6); null means point targets.
+  const Eigen::VectorXd* upper_targets_per_element = nullptr;
 };
 
 /// What an energy block sees when it adds residuals.
