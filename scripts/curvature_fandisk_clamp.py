@@ -108,7 +108,7 @@ def rings(mesh, before, after, areas):
                     nxt.append(w)
         frontier = nxt
     print("  ring: vertices; kappa2 in [-5.5, -1] before -> after; integrated kappa2 before -> after; "
-          "max |kappa2 change|, rms kappa1/kappa2 change")
+          "max and rms of |kappa2 change|")
     for r in list(range(0, 8)) + [8]:
         sel = ring == r if r < 8 else ring >= 8
         if not sel.any():

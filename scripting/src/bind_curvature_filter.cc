@@ -27,6 +27,10 @@ void BindCurvatureFilter(py::module_& m) {
           layer["weight"] = spec.layers[i].weight;
           layer["kappa1"] = py::cast(targets[i].kappa1);
           layer["kappa2"] = py::cast(targets[i].kappa2);
+          if (targets[i].bounded()) {
+            layer["kappa1_upper"] = py::cast(targets[i].kappa1_upper);
+            layer["kappa2_upper"] = py::cast(targets[i].kappa2_upper);
+          }
           layers.append(layer);
         }
         return layers;
@@ -41,7 +45,9 @@ docs/curvature_filters.md); errors name the entry, as there.
 
 Returns a list with one dict per layer ("filters" first, then each of "scales"): radius (the
 scale of the region B in average one-ring radii; 0 barycentric), weight, kappa1 and kappa2
-(#V float64 each, 1/length; kappa1 >= kappa2 at every vertex).
+(#V float64 each, 1/length; kappa1 >= kappa2 at every vertex). After a clamp with as_bound
+the targets are intervals: kappa1 and kappa2 are then their lower ends, and kappa1_upper and
+kappa2_upper (#V float64 each) their upper ends.
 )doc");
 }
 

@@ -485,6 +485,103 @@ TEST(CurvatureProcessing, OneSidedClampOnFandiskTenUnitsTallMeetsTheIssuesBound)
   EXPECT_GT(result.sigma, 0.99);
 }
 
+// Ring distance (edges) of every vertex from the set `seeds`; -1 where unreachable.
+std::vector<int> RingDistance(const Mesh& mesh, const std::vector<int>& seeds) {
+  std::vector<int> ring(static_cast<size_t>(mesh.num_vertices()), -1);
+  std::vector<int> frontier = seeds;
+  for (int v : seeds) ring[static_cast<size_t>(v)] = 0;
+  for (int level = 1; !frontier.empty(); ++level) {
+    std::vector<int> next;
+    for (int v : frontier) {
+      for (const auto w : mesh.om().vv_range(mesh.om().vertex_handle(v))) {
+        if (ring[static_cast<size_t>(w.idx())] < 0) {
+          ring[static_cast<size_t>(w.idx())] = level;
+          next.push_back(w.idx());
+        }
+      }
+    }
+    frontier = std::move(next);
+  }
+  return ring;
+}
+
+TEST(CurvatureProcessing, OneSidedBoundClampOnFandiskMakesFilletsAtItsOwnScale) {
+  // The clamp [-5, inf] of Fig. 3.23 as a bound (as_bound): a concave vertex below -5 gets
+  // [-5, -5], every other curvature t the interval [-5, t], so the flat flanks next to a
+  // concave crease may bend down into a fillet instead of being held flat. On fandisk as
+  // given (a unit box) the plain clamp converges with 112 of the 601 concave vertices below
+  // -5.5 and the worst kappa2 at -9.2 (the test above at ten units, BENCHMARKS.md).
+  const Mesh fandisk = ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/fandisk.off");
+  CurvatureFilter clamp = Make("clamp");
+  clamp.min = -5.0;
+  clamp.as_bound = true;
+  const Row row{"fandisk bound clamp [-5, inf]", 0.0, {clamp}};
+  const CurvatureProcessingResult result = RunRow(fandisk, {}, row, 2);
+  const CurvatureTargets& before = result.layers[0].original;
+  const CurvatureTargets& after = result.layers[0].achieved;
+  const Eigen::VectorXd areas = BarycentricVertexAreas(fandisk);
+  std::vector<int> concave;
+  for (int v = 0; v < fandisk.num_vertices(); ++v) {
+    if (before.kappa2[v] < -5.0) concave.push_back(v);
+  }
+  ASSERT_GT(concave.size(), 500u);
+  const std::vector<int> ring = RingDistance(fandisk, concave);
+  int below = 0, concave_below = 0;
+  for (int v = 0; v < fandisk.num_vertices(); ++v) {
+    if (after.kappa2[v] < -5.5) {
+      ++below;
+      if (before.kappa2[v] < -5.0) ++concave_below;
+    }
+  }
+  // Fillets: within three rings of the former creases, the vertices at kappa2 in [-5.5, -1]
+  // and the share of the creases' integrated kappa2 (rings 0 to 7) carried off the crease.
+  int band_before = 0, band_after = 0;
+  double near_before = 0, near_after = 0, off_before = 0, off_after = 0;
+  // Flat flanks far from the creases: originally |kappa1|, |kappa2| < 0.5 and 8 rings away.
+  int flat = 0, flat_moved = 0;
+  double flat_change2 = 0;
+  for (int v = 0; v < fandisk.num_vertices(); ++v) {
+    const int r = ring[static_cast<size_t>(v)];
+    if (r >= 1 && r <= 3) {
+      band_before += before.kappa2[v] >= -5.5 && before.kappa2[v] <= -1 ? 1 : 0;
+      band_after += after.kappa2[v] >= -5.5 && after.kappa2[v] <= -1 ? 1 : 0;
+    }
+    if (r >= 0 && r <= 7) {
+      near_before += areas[v] * before.kappa2[v];
+      near_after += areas[v] * after.kappa2[v];
+      if (r >= 1) {
+        off_before += areas[v] * before.kappa2[v];
+        off_after += areas[v] * after.kappa2[v];
+      }
+    }
+    if (r >= 8 && std::abs(before.kappa1[v]) < 0.5 && std::abs(before.kappa2[v]) < 0.5) {
+      ++flat;
+      const double change = after.kappa2[v] - before.kappa2[v];
+      flat_change2 += change * change;
+      flat_moved += std::abs(change) > 1.0 ? 1 : 0;
+    }
+  }
+  const double flat_rms = std::sqrt(flat_change2 / std::max(flat, 1));
+  std::cout << "fandisk bound clamp: kappa2 min before " << before.kappa2.minCoeff() << ", after "
+            << after.kappa2.minCoeff() << "; " << below << " vertices below -5.5 (" << concave_below << " of the "
+            << concave.size() << " concave ones); rings 1-3 with kappa2 in [-5.5, -1]: " << band_before << " -> "
+            << band_after << "; integrated kappa2 over rings 0-7 " << near_before << " -> " << near_after
+            << ", off the crease (rings 1-7) " << off_before / near_before << " -> " << off_after / near_after
+            << " of it; " << flat << " flat vertices 8+ rings away: kappa2 change rms " << flat_rms << ", "
+            << flat_moved << " moved by more than 1\n";
+  // Measured: worst -6.13, 12 vertices below -5.5 (6 concave); rings 1-3 band 496 -> 1017;
+  // rings 0-7 -4.94 -> -3.24, off the crease 0.14 -> 0.67 of it; flat far vertices rms 0.50.
+  EXPECT_GT(after.kappa2.minCoeff(), -7.0);
+  EXPECT_LE(below, 25);
+  EXPECT_LE(concave_below, 15);
+  EXPECT_GT(band_after, 3 * band_before / 2);
+  EXPECT_GT(off_after / near_after, 2 * off_before / near_before);
+  EXPECT_LT(near_after, 0.5 * near_before);  // still concave: rounded, not opened flat
+  EXPECT_GT(flat, 1000);
+  EXPECT_LT(flat_rms, 1.0);
+  EXPECT_GT(result.sigma, 0.99);
+}
+
 const Mesh& SmallBunny() {
   static const Mesh bunny = Decimated(ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/bunny00.off"), 2500);
   return bunny;
