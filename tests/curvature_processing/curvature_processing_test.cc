@@ -562,15 +562,35 @@ TEST(CurvatureProcessing, OneSidedBoundClampOnFandiskMakesFilletsAtItsOwnScale) 
     }
   }
   const double flat_rms = std::sqrt(flat_change2 / std::max(flat, 1));
+  // The convex creases (kappa1 > 5): their kappa1 interval is [-5, kappa1] too, so nothing
+  // holds them sharp but the metric. Printed, not asserted: it is a side effect of the bound.
+  std::vector<double> convex_before, convex_after;
+  for (int v = 0; v < fandisk.num_vertices(); ++v) {
+    if (before.kappa1[v] > 5.0) {
+      convex_before.push_back(before.kappa1[v]);
+      convex_after.push_back(after.kappa1[v]);
+    }
+  }
+  auto median = [](std::vector<double> values) {
+    if (values.empty()) return 0.0;
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    return values[values.size() / 2];
+  };
   std::cout << "fandisk bound clamp: kappa2 min before " << before.kappa2.minCoeff() << ", after "
             << after.kappa2.minCoeff() << "; " << below << " vertices below -5.5 (" << concave_below << " of the "
             << concave.size() << " concave ones); rings 1-3 with kappa2 in [-5.5, -1]: " << band_before << " -> "
             << band_after << "; integrated kappa2 over rings 0-7 " << near_before << " -> " << near_after
             << ", off the crease (rings 1-7) " << off_before / near_before << " -> " << off_after / near_after
             << " of it; " << flat << " flat vertices 8+ rings away: kappa2 change rms " << flat_rms << ", "
-            << flat_moved << " moved by more than 1\n";
-  // Measured: worst -6.13, 12 vertices below -5.5 (6 concave); rings 1-3 band 496 -> 1017;
-  // rings 0-7 -4.94 -> -3.24, off the crease 0.14 -> 0.67 of it; flat far vertices rms 0.50.
+            << flat_moved << " moved by more than 1; the " << convex_before.size()
+            << " convex crease vertices' median kappa1 " << median(convex_before) << " -> " << median(convex_after)
+            << "\n";
+  // Measured: worst -6.13, 12 vertices below -5.5 (6 concave), each within one ring of a
+  // convex crease (kappa1 > 5), where a fillet runs into a convex edge; rings 1-3 band 496 ->
+  // 1017; rings 0-7 -4.94 -> -3.24, off the crease (rings 1-7) 0.14 -> 0.67 of it. The flat
+  // flanks far away bend more than under the plain clamp (kappa2 change rms 0.50 and 84 of
+  // 1668 by more than 1, against 0.065 and 1: their interval [-5, 0] lets them bend concave
+  // for free), and the convex creases soften (median kappa1 80 -> 48; plain clamp 80 -> 80).
   EXPECT_GT(after.kappa2.minCoeff(), -7.0);
   EXPECT_LE(below, 25);
   EXPECT_LE(concave_below, 15);
