@@ -10,10 +10,11 @@ concave vertices before and after, and the area a fillet at kappa2 = -5 would ne
 
 Usage: curvature_fandisk_clamp.py PYTHON_DIR [--mesh FANDISK] [--tol EPS_F] [--iters N]
        [--reinit N] [--conformal K] [--curvature K] [--position K] [--scale S] [--as-bound]
-       [--out MESH]
+       [--reach R] [--out MESH]
 --scale multiplies the positions by S first: the bound -5 is in the model's length units.
 --as-bound makes the clamp a bound ({"as_bound": true}): a curvature above -5 may bend down to
--5 instead of being held at its original value. Then the fillet measures are printed too: by
+-5 instead of being held at its original value; --reach R limits that freedom to vertices within
+R average one-ring radii of a clamped one. Then the fillet measures are printed too: by
 rings from the originally concave vertices, the vertices with kappa2 in [-5.5, -1] and their
 integrated kappa2, and how far the curvatures of vertices farther out moved.
 """
@@ -45,6 +46,7 @@ def main():
     parser.add_argument("--position", type=float)
     parser.add_argument("--scale", type=float, default=1.0)
     parser.add_argument("--as-bound", action="store_true")
+    parser.add_argument("--reach", type=float)
     parser.add_argument("--out")
     args = parser.parse_args()
     sys.path.insert(0, args.python_dir)
@@ -57,6 +59,8 @@ def main():
     clamp = {"type": "clamp", "min": -5.0}
     if args.as_bound:
         clamp["as_bound"] = True
+        if args.reach is not None:
+            clamp["reach"] = args.reach
     doc = {"filters": [clamp], "solver": {}, "weights": {}}
     for key, section, name in (("tol", "solver", "function_tolerance"), ("iters", "solver", "max_iterations"),
                                ("reinit", "solver", "reinitializations"), ("conformal", "weights", "conformal"),

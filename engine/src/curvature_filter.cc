@@ -152,10 +152,29 @@ void ApplyCurvatureFilter(const Mesh& mesh, const CurvatureFilter& filter, Curva
           upper = std::isfinite(hi) ? hi : t;
         }
       };
-      for (int v : written) {
+      std::vector<int> freed = written;
+      if (filter.reach) {
+        if (!(*filter.reach > 0)) throw Error(filter.label, "the reach must be positive");
+        std::vector<bool> pinned(static_cast<size_t>(n), false);
+        for (int v : written) {
+          pinned[static_cast<size_t>(v)] = k1[v] < lo || k1[v] > hi || k2[v] < lo || k2[v] > hi;
+        }
+        const std::vector<std::vector<int>> balls = CurvatureRegions(mesh, *filter.reach * AverageOneRingRadius(mesh));
+        // A pinned vertex is in its own ball, so it is always bounded; the vertices left out
+        // have their targets inside the bounds and keep them as points.
+        freed.clear();
+        for (int v : written) {
+          const std::vector<int>& ball = balls[static_cast<size_t>(v)];
+          if (std::any_of(ball.begin(), ball.end(), [&](int u) { return pinned[static_cast<size_t>(u)]; })) {
+            freed.push_back(v);
+          }
+        }
+      }
+      for (int v : freed) {
         bound(k1[v], k1[v], targets.kappa1_upper[v]);
         bound(k2[v], k2[v], targets.kappa2_upper[v]);
       }
+
     }
   } else if (type == "cross_scale") {
     if (!(filter.radius > 0)) throw Error(filter.label, "the radius must be positive");

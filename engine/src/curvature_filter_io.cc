@@ -52,9 +52,13 @@ CurvatureFilter ParseFilter(const Entry& entry, const Mesh& mesh, const std::str
     if (entry.Has("kappa2")) f.negate2 = entry.Child("kappa2").Boolean();
     if (!f.negate1 && !f.negate2) entry.Fail("give \"kappa1\": true and/or \"kappa2\": true");
   } else if (f.type == "clamp") {
-    allow({"min", "max", "as_bound"});
+    allow({"min", "max", "as_bound", "reach"});
     if (!entry.Has("min") && !entry.Has("max")) entry.Fail("give 'min' and/or 'max'");
     if (entry.Has("as_bound")) f.as_bound = entry.Child("as_bound").Boolean();
+    if (entry.Has("reach")) {
+      if (!f.as_bound) entry.Child("reach").Fail("only with \"as_bound\": true");
+      f.reach = entry.Child("reach").PositiveNumber();
+    }
     if (entry.Has("min")) f.min = entry.Child("min").Number();
     if (entry.Has("max")) f.max = entry.Child("max").Number();
     if (f.min && f.max && *f.min > *f.max) entry.Fail(fmt::format("min {} is above max {}", *f.min, *f.max));

@@ -175,6 +175,44 @@ TEST(CurvatureFilter, BoundClampDistanceIsZeroInsideAndRespectsTheRegion) {
             std::pow(field.targets.kappa2[lower.region[0]] + 1.25, 2));
 }
 
+TEST(CurvatureFilter, BoundClampReachLimitsTheFreeEndsToNearThePinnedVertices) {
+  Field field;  // kappa2 = -2 y: below -1 for y > 0.5 only
+  const int n = field.mesh.num_vertices();
+  CurvatureFilter lower = Make("clamp");
+  lower.min = -1.0;
+  lower.as_bound = true;
+  lower.reach = 2.0;  // one-ring radii; the grid's spacing is 0.1
+  const CurvatureTargets t = ApplyCurvatureFilters(field.mesh, {lower}, field.targets);
+  const double reach = 2.0 * AverageOneRingRadius(field.mesh);
+  ASSERT_GT(reach, 0.2);
+  ASSERT_LT(reach, 0.3);
+  const Positions x = field.mesh.positions();
+  int freed = 0, held = 0;
+  for (int v = 0; v < n; ++v) {
+    const double k2 = field.targets.kappa2[v];
+    if (k2 < -1.0) {  // pinned, as without a reach
+      EXPECT_EQ(t.kappa2[v], -1.0);
+      EXPECT_EQ(t.kappa2_upper[v], -1.0);
+    } else if (x(v, 1) < 0.6 - reach - 1e-9) {  // farther than the reach from row y = 0.6
+      EXPECT_EQ(t.kappa2[v], k2);
+      EXPECT_EQ(t.kappa2_upper[v], k2);
+      EXPECT_EQ(t.kappa1[v], t.kappa1_upper[v]);
+      ++held;
+    } else if (x(v, 1) > 0.6 - 0.2 - 1e-9) {  // rows y = 0.4, 0.5: within 0.2 < reach
+      EXPECT_EQ(t.kappa2[v], -1.0);
+      EXPECT_EQ(t.kappa2_upper[v], k2);
+      EXPECT_EQ(t.kappa1[v], -1.0);
+      EXPECT_EQ(t.kappa1_upper[v], field.targets.kappa1[v]);
+      ++freed;
+    }
+  }
+  EXPECT_GT(held, 30);
+  EXPECT_GT(freed, 5);
+  CurvatureFilter bad = lower;
+  bad.reach = 0.0;
+  EXPECT_THROW(ApplyCurvatureFilters(field.mesh, {bad}, field.targets), Error);
+}
+
 TEST(CurvatureFilter, NothingMayFollowABoundClamp) {
   Field field;
   CurvatureFilter bound = Make("clamp");
@@ -435,6 +473,8 @@ TEST(CurvatureFilterFile, ErrorsNameTheFileAndTheEntry) {
             "f.json: filters[0]: min 3 is above max 1");
   EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "clamp", "min": -5, "as_bound": 1}]})"),
             "f.json: filters[0].as_bound: expected true or false, got 1");
+  EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "clamp", "min": -5, "reach": 4}]})"),
+            "f.json: filters[0].reach: only with \"as_bound\": true");
   EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "clamp", "min": -5, "as_bound": true}, {"type": "scale", "kappa1": 2}]})"),
             "f.json: filters[1]: comes after filters[0] (clamp), a clamp with as_bound, which must be the last filter");
   EXPECT_EQ(ErrorOf(R"({"filters": [{"type": "bilateral", "sigma_spatial": -1}]})"),

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
@@ -505,101 +506,141 @@ std::vector<int> RingDistance(const Mesh& mesh, const std::vector<int>& seeds) {
   return ring;
 }
 
-TEST(CurvatureProcessing, OneSidedBoundClampOnFandiskMakesFilletsAtItsOwnScale) {
-  // The clamp [-5, inf] of Fig. 3.23 as a bound (as_bound): a concave vertex below -5 gets
-  // [-5, -5], every other curvature t the interval [-5, t], so the flat flanks next to a
-  // concave crease may bend down into a fillet instead of being held flat. On fandisk as
-  // given (a unit box) the plain clamp converges with 112 of the 601 concave vertices below
-  // -5.5 and the worst kappa2 at -9.2 (the test above at ten units, BENCHMARKS.md).
+// What the bound clamp [-5, inf] did to fandisk at its own scale (a unit box).
+struct FandiskBoundClamp {
+  double sigma = 0, worst = 0;
+  int concave = 0;             // vertices with kappa2 < -5 before
+  int below = 0;               // vertices with kappa2 < -5.5 after
+  int concave_below = 0;       // of them, concave before
+  // Fillets: within three rings of the former creases, the vertices at kappa2 in [-5.5, -1];
+  // the integrated kappa2 of rings 0 to 7, and the share of it off the crease (rings 1 to 7).
+  int band_before = 0, band_after = 0;
+  double near_before = 0, near_after = 0, off_share_before = 0, off_share_after = 0;
+  // Flat flanks far from the creases: |kappa1|, |kappa2| < 0.5 before, 8 or more rings away.
+  int flat = 0, flat_moved = 0;  // moved: kappa2 changed by more than 1
+  double flat_rms = 0;           // rms kappa2 change
+  // The convex creases (kappa1 > 5 before): their kappa1 interval is [-5, kappa1] too.
+  int convex = 0;
+  double convex_median_before = 0, convex_median_after = 0;
+};
+
+FandiskBoundClamp RunFandiskBoundClamp(std::optional<double> reach) {
   const Mesh fandisk = ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/fandisk.off");
   CurvatureFilter clamp = Make("clamp");
   clamp.min = -5.0;
   clamp.as_bound = true;
+  clamp.reach = reach;
   const Row row{"fandisk bound clamp [-5, inf]", 0.0, {clamp}};
   const CurvatureProcessingResult result = RunRow(fandisk, {}, row, 2);
   const CurvatureTargets& before = result.layers[0].original;
   const CurvatureTargets& after = result.layers[0].achieved;
   const Eigen::VectorXd areas = BarycentricVertexAreas(fandisk);
+  FandiskBoundClamp m;
+  m.sigma = result.sigma;
+  m.worst = after.kappa2.minCoeff();
   std::vector<int> concave;
   for (int v = 0; v < fandisk.num_vertices(); ++v) {
     if (before.kappa2[v] < -5.0) concave.push_back(v);
   }
-  ASSERT_GT(concave.size(), 500u);
+  m.concave = static_cast<int>(concave.size());
   const std::vector<int> ring = RingDistance(fandisk, concave);
-  int below = 0, concave_below = 0;
-  for (int v = 0; v < fandisk.num_vertices(); ++v) {
-    if (after.kappa2[v] < -5.5) {
-      ++below;
-      if (before.kappa2[v] < -5.0) ++concave_below;
-    }
-  }
-  // Fillets: within three rings of the former creases, the vertices at kappa2 in [-5.5, -1]
-  // and the share of the creases' integrated kappa2 (rings 0 to 7) carried off the crease.
-  int band_before = 0, band_after = 0;
-  double near_before = 0, near_after = 0, off_before = 0, off_after = 0;
-  // Flat flanks far from the creases: originally |kappa1|, |kappa2| < 0.5 and 8 rings away.
-  int flat = 0, flat_moved = 0;
-  double flat_change2 = 0;
+  double off_before = 0, off_after = 0, flat_change2 = 0;
+  std::vector<double> convex_before, convex_after;
   for (int v = 0; v < fandisk.num_vertices(); ++v) {
     const int r = ring[static_cast<size_t>(v)];
+    if (after.kappa2[v] < -5.5) {
+      ++m.below;
+      if (before.kappa2[v] < -5.0) ++m.concave_below;
+    }
     if (r >= 1 && r <= 3) {
-      band_before += before.kappa2[v] >= -5.5 && before.kappa2[v] <= -1 ? 1 : 0;
-      band_after += after.kappa2[v] >= -5.5 && after.kappa2[v] <= -1 ? 1 : 0;
+      m.band_before += before.kappa2[v] >= -5.5 && before.kappa2[v] <= -1 ? 1 : 0;
+      m.band_after += after.kappa2[v] >= -5.5 && after.kappa2[v] <= -1 ? 1 : 0;
     }
     if (r >= 0 && r <= 7) {
-      near_before += areas[v] * before.kappa2[v];
-      near_after += areas[v] * after.kappa2[v];
+      m.near_before += areas[v] * before.kappa2[v];
+      m.near_after += areas[v] * after.kappa2[v];
       if (r >= 1) {
         off_before += areas[v] * before.kappa2[v];
         off_after += areas[v] * after.kappa2[v];
       }
     }
     if (r >= 8 && std::abs(before.kappa1[v]) < 0.5 && std::abs(before.kappa2[v]) < 0.5) {
-      ++flat;
+      ++m.flat;
       const double change = after.kappa2[v] - before.kappa2[v];
       flat_change2 += change * change;
-      flat_moved += std::abs(change) > 1.0 ? 1 : 0;
+      m.flat_moved += std::abs(change) > 1.0 ? 1 : 0;
     }
-  }
-  const double flat_rms = std::sqrt(flat_change2 / std::max(flat, 1));
-  // The convex creases (kappa1 > 5): their kappa1 interval is [-5, kappa1] too, so nothing
-  // holds them sharp but the metric. Printed, not asserted: it is a side effect of the bound.
-  std::vector<double> convex_before, convex_after;
-  for (int v = 0; v < fandisk.num_vertices(); ++v) {
     if (before.kappa1[v] > 5.0) {
       convex_before.push_back(before.kappa1[v]);
       convex_after.push_back(after.kappa1[v]);
     }
   }
+  m.off_share_before = off_before / m.near_before;
+  m.off_share_after = off_after / m.near_after;
+  m.flat_rms = std::sqrt(flat_change2 / std::max(m.flat, 1));
   auto median = [](std::vector<double> values) {
     if (values.empty()) return 0.0;
     std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
     return values[values.size() / 2];
   };
-  std::cout << "fandisk bound clamp: kappa2 min before " << before.kappa2.minCoeff() << ", after "
-            << after.kappa2.minCoeff() << "; " << below << " vertices below -5.5 (" << concave_below << " of the "
-            << concave.size() << " concave ones); rings 1-3 with kappa2 in [-5.5, -1]: " << band_before << " -> "
-            << band_after << "; integrated kappa2 over rings 0-7 " << near_before << " -> " << near_after
-            << ", off the crease (rings 1-7) " << off_before / near_before << " -> " << off_after / near_after
-            << " of it; " << flat << " flat vertices 8+ rings away: kappa2 change rms " << flat_rms << ", "
-            << flat_moved << " moved by more than 1; the " << convex_before.size()
-            << " convex crease vertices' median kappa1 " << median(convex_before) << " -> " << median(convex_after)
-            << "\n";
+  m.convex = static_cast<int>(convex_before.size());
+  m.convex_median_before = median(convex_before);
+  m.convex_median_after = median(convex_after);
+  std::cout << "fandisk bound clamp, reach " << (reach ? std::to_string(*reach) : std::string("unlimited"))
+            << ": kappa2 min before " << before.kappa2.minCoeff() << ", after " << m.worst << "; " << m.below
+            << " vertices below -5.5 (" << m.concave_below << " of the " << m.concave
+            << " concave ones); rings 1-3 with kappa2 in [-5.5, -1]: " << m.band_before << " -> " << m.band_after
+            << "; integrated kappa2 over rings 0-7 " << m.near_before << " -> " << m.near_after
+            << ", off the crease (rings 1-7) " << m.off_share_before << " -> " << m.off_share_after << " of it; "
+            << m.flat << " flat vertices 8+ rings away: kappa2 change rms " << m.flat_rms << ", " << m.flat_moved
+            << " moved by more than 1; the " << m.convex << " convex crease vertices' median kappa1 "
+            << m.convex_median_before << " -> " << m.convex_median_after << "\n";
+  return m;
+}
+
+TEST(CurvatureProcessing, OneSidedBoundClampOnFandiskMakesFilletsAtItsOwnScale) {
+  // The clamp [-5, inf] of Fig. 3.23 as a bound (as_bound): a concave vertex below -5 gets
+  // [-5, -5], every other curvature t the interval [-5, t], so the flat flanks next to a
+  // concave crease may bend down into a fillet instead of being held flat. On fandisk as
+  // given (a unit box) the plain clamp converges with 112 of the 601 concave vertices below
+  // -5.5 and the worst kappa2 at -9.2 (the test above at ten units, BENCHMARKS.md).
+  const FandiskBoundClamp m = RunFandiskBoundClamp(std::nullopt);
   // Measured: worst -6.13, 12 vertices below -5.5 (6 concave), each within one ring of a
   // convex crease (kappa1 > 5), where a fillet runs into a convex edge; rings 1-3 band 496 ->
   // 1017; rings 0-7 -4.94 -> -3.24, off the crease (rings 1-7) 0.14 -> 0.67 of it. The flat
   // flanks far away bend more than under the plain clamp (kappa2 change rms 0.50 and 84 of
   // 1668 by more than 1, against 0.065 and 1: their interval [-5, 0] lets them bend concave
-  // for free), and the convex creases soften (median kappa1 80 -> 48; plain clamp 80 -> 80).
-  EXPECT_GT(after.kappa2.minCoeff(), -7.0);
-  EXPECT_LE(below, 25);
-  EXPECT_LE(concave_below, 15);
-  EXPECT_GT(band_after, 3 * band_before / 2);
-  EXPECT_GT(off_after / near_after, 2 * off_before / near_before);
-  EXPECT_LT(near_after, 0.5 * near_before);  // still concave: rounded, not opened flat
-  EXPECT_GT(flat, 1000);
-  EXPECT_LT(flat_rms, 1.0);
-  EXPECT_GT(result.sigma, 0.99);
+  // for free), and the convex creases soften (median kappa1 80 -> 48; plain clamp 80 -> 80),
+  // which is why `reach` exists (the test below).
+  ASSERT_GT(m.concave, 500);
+  EXPECT_GT(m.worst, -7.0);
+  EXPECT_LE(m.below, 25);
+  EXPECT_LE(m.concave_below, 15);
+  EXPECT_GT(m.band_after, 3 * m.band_before / 2);
+  EXPECT_GT(m.off_share_after, 2 * m.off_share_before);
+  EXPECT_LT(m.near_after, 0.5 * m.near_before);  // still concave: rounded, not opened flat
+  EXPECT_GT(m.flat, 1000);
+  EXPECT_LT(m.flat_rms, 1.0);
+  EXPECT_GT(m.sigma, 0.99);
+}
+
+TEST(CurvatureProcessing, BoundClampWithAReachOnFandiskKeepsTheFarShape) {
+  // The same with "reach": 5: only vertices within 5 one-ring radii of a concave vertex may
+  // bend towards the bound. Measured: worst -6.15, 7 vertices below -5.5 (3 concave); rings
+  // 1-3 band 496 -> 1075; far flat flanks kappa2 change rms 0.15 (12 by more than 1) instead of
+  // 0.50; convex creases' median kappa1 80 -> 71 instead of 48. (Reach 2: -6.71, 19 below,
+  // rms 0.05, 78; reach 10 and 20 bend the far flanks more than no reach: rms 0.90 and 1.0.)
+  const FandiskBoundClamp m = RunFandiskBoundClamp(5.0);
+  ASSERT_GT(m.concave, 500);
+  EXPECT_GT(m.worst, -7.0);
+  EXPECT_LE(m.below, 20);
+  EXPECT_GT(m.band_after, 3 * m.band_before / 2);
+  EXPECT_GT(m.off_share_after, 2 * m.off_share_before);
+  EXPECT_LT(m.near_after, 0.5 * m.near_before);
+  EXPECT_GT(m.flat, 1000);
+  EXPECT_LT(m.flat_rms, 0.35);
+  EXPECT_GT(m.convex_median_after, 0.75 * m.convex_median_before);
+  EXPECT_GT(m.sigma, 0.99);
 }
 
 const Mesh& SmallBunny() {

@@ -54,8 +54,11 @@ struct CurvatureTargets {
 ///   {min: -5} is the one-sided clamp [-5, inf] of Fig. 3.23. With `as_bound` the bounds become
 ///   inequalities instead of targets: each target t turns into an interval, for a lower bound m
 ///   [m, m] if t < m and [m, t] otherwise (free to bend down to the bound, not up); for an
-///   upper bound M [M, M] if t > M and [t, M] otherwise; with both, [m, M] for t inside. Such a
-///   clamp must be the last filter of its list (ApplyCurvatureFilter refuses bounded targets).
+///   upper bound M [M, M] if t > M and [t, M] otherwise; with both, [m, M] for t inside. With
+///   `reach` (multiples of the average one-ring radius) only vertices within that distance of a
+///   pinned one (a target beyond a bound; the distance within the connected ball, as the
+///   curvature regions B) get free ends, the others keep their point targets. Such a clamp must
+///   be the last filter of its list (ApplyCurvatureFilter refuses bounded targets).
 /// - "cross_scale": the input mesh's curvatures at the scale `radius` (multiples of the average
 ///   one-ring radius; the thesis uses 4) become the targets (Fig. 3.21). Reads the mesh, not the
 ///   targets of the filters before it.
@@ -80,6 +83,7 @@ struct CurvatureFilter {
   bool negate1 = false, negate2 = false;          ///< negate
   std::optional<double> min, max;                 ///< clamp bounds
   bool as_bound = false;                          ///< clamp: bounds as inequalities
+  std::optional<double> reach;                    ///< clamp with as_bound: one-ring radii
   double radius = 4;                              ///< cross_scale, one-ring radii
   double amount = 0.5;                            ///< enhance
   double sigma_spatial = 2, sigma_curvature = 0.5;  ///< bilateral
