@@ -174,7 +174,6 @@ void ApplyCurvatureFilter(const Mesh& mesh, const CurvatureFilter& filter, Curva
         bound(k1[v], k1[v], targets.kappa1_upper[v]);
         bound(k2[v], k2[v], targets.kappa2_upper[v]);
       }
-
     }
   } else if (type == "cross_scale") {
     if (!(filter.radius > 0)) throw Error(filter.label, "the radius must be positive");
