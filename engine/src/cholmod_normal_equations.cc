@@ -142,6 +142,7 @@ CholmodNormalEquations::CholmodNormalEquations(int num_threads) : num_threads_(n
 }
 
 CholmodNormalEquations::~CholmodNormalEquations() {
+  if (analysis_.joinable()) analysis_.join();
   if (solve_x_ != nullptr) cholmod_free_dense(&solve_x_, &common_);
   if (solve_y_ != nullptr) cholmod_free_dense(&solve_y_, &common_);
   if (solve_e_ != nullptr) cholmod_free_dense(&solve_e_, &common_);
@@ -152,6 +153,7 @@ CholmodNormalEquations::~CholmodNormalEquations() {
 void CholmodNormalEquations::SetPattern(int n, const std::vector<int>& column_starts,
                                         const std::vector<int>& row_indices,
                                         const std::vector<int>& block_starts) {
+  FinishAnalysis();
   if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
   have_factor_ = false;
   policy_.Reset();
@@ -237,10 +239,66 @@ cholmod_factor* CholmodNormalEquations::Analyze(cholmod_sparse* jtj) {
   return cholmod_analyze(jtj, &common_);
 }
 
+void CholmodNormalEquations::AnalyzePattern() {
+  const auto start = std::chrono::steady_clock::now();
+  // The analysis reads the pattern only.
+  cholmod_sparse pattern{};
+  pattern.nrow = pattern.ncol = static_cast<size_t>(n_);
+  pattern.nzmax = row_indices_.size();
+  pattern.p = column_starts_.data();
+  pattern.i = row_indices_.data();
+  pattern.stype = 1;
+  pattern.itype = CHOLMOD_INT;
+  pattern.xtype = CHOLMOD_PATTERN;
+  pattern.dtype = CHOLMOD_DOUBLE;
+  pattern.sorted = 1;
+  pattern.packed = 1;
+  factor_ = Analyze(&pattern);
+  analysis_ok_ = factor_ != nullptr;
+  if (analysis_ok_) {
+    factorization_flops_ = common_.fl;
+    lnz_ = common_.lnz;
+  }
+  analysis_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  analysis_pending_ = true;
+}
+
+void CholmodNormalEquations::StartAnalysis() {
+  FinishAnalysis();
+  if (factor_ != nullptr || n_ == 0) return;
+  // METIS and CHOLMOD's analysis are serial and touch only common_ and factor_, which nothing
+  // else uses until FinishAnalysis has joined.
+  analysis_ = std::thread([this] { AnalyzePattern(); });
+}
+
+void CholmodNormalEquations::FinishAnalysis() {
+  const auto wait_start = std::chrono::steady_clock::now();
+  const bool waited = analysis_.joinable();
+  if (waited) analysis_.join();
+  if (!analysis_pending_) return;
+  analysis_pending_ = false;
+  if (!analysis_ok_) return;
+  ++symbolic_factorizations_;
+  if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
+    std::fprintf(stderr,
+                 "cholmod: n %d nnz(upper) %zu lnz %.0f flops %.3g ordering %d analysis %.3f s%s\n",
+                 n_, row_indices_.size(), lnz_, factorization_flops_, factor_->ordering,
+                 analysis_seconds_,
+                 waited ? (" (in the background; the first solve waited " +
+                           std::to_string(std::chrono::duration<double>(
+                                              std::chrono::steady_clock::now() - wait_start)
+                                              .count()) +
+                           " s for it)")
+                              .c_str()
+                        : "");
+  }
+}
+
 CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* values,
                                                              const double* rhs,
                                                              double* solution) {
   const auto start = std::chrono::steady_clock::now();
+  FinishAnalysis();
   Result result;
   const int n = n_;
   // A view of the caller's values on our pattern: upper triangle, symmetric (stype 1).
@@ -305,22 +363,15 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
     }
   }
   if (factor_ == nullptr) {
-    factor_ = Analyze(&jtj);
+    AnalyzePattern();
+    FinishAnalysis();
     if (factor_ == nullptr) {
       result.error = "CHOLMOD could not analyse J^T J (status " +
                      std::to_string(common_.status) + ")";
       return result;
     }
-    ++symbolic_factorizations_;
-    factorization_flops_ = common_.fl;
-    lnz_ = common_.lnz;
     blas_threads.emplace(BlasThreads());
     serial_openmp.emplace(true);
-    if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
-      std::fprintf(stderr, "cholmod: n %d nnz(upper) %zu lnz %.0f flops %.3g ordering %d analysis %.3f s\n", n,
-                   row_indices_.size(), common_.lnz, common_.fl, factor_->ordering,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    }
   }
 
   // diag(J^T J) scales the regularization, so it is relative to the problem's own units. The
@@ -396,6 +447,7 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
 }
 
 bool CholmodNormalEquations::SolveFactorized(const double* rhs, double* solution) {
+  FinishAnalysis();
   if (!have_factor_ || factor_ == nullptr) return false;
   const size_t size = static_cast<size_t>(n_);
   cholmod_dense b{};

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <cholmod.h>
@@ -34,6 +35,13 @@ class CholmodNormalEquations {
   void SetPattern(int n, const std::vector<int>& column_starts,
                   const std::vector<int>& row_indices,
                   const std::vector<int>& block_starts = {});
+
+  /// Starts the symbolic analysis of SetPattern's pattern (the fill-reducing ordering, 1 s of
+  /// METIS on the 150k-vertex Loop bunny) on a thread of its own, so that it overlaps with
+  /// what the caller does before the first Solve, which waits for it (without this call the
+  /// first Solve analyses). Until then only Solve, SolveFactorized, SetPattern and the
+  /// destructor may be called, and each of them waits for the analysis first.
+  void StartAnalysis();
 
   /// Reuse of the last factorization across Gauss-Newton steps (see Solve). Off by default.
   struct Reuse {
@@ -105,6 +113,10 @@ class CholmodNormalEquations {
   static constexpr double kMinFlopsForBlasThreads = 1e9;
 
   cholmod_factor* Analyze(cholmod_sparse* jtj);
+  // The analysis of the pattern into factor_ (analysis_ok_, analysis_seconds_), on whichever
+  // thread runs it; FinishAnalysis waits for a StartAnalysis thread and counts the result.
+  void AnalyzePattern();
+  void FinishAnalysis();
   // The BLAS threads for this factorization's size (factorization_flops_ must be set).
   int BlasThreads() const;
   // Preconditioned CG on the caller's values; false if it did not converge.
@@ -125,6 +137,10 @@ class CholmodNormalEquations {
   std::vector<int> block_starts_;
   int num_threads_ = 1;
   int symbolic_factorizations_ = 0;
+  std::thread analysis_;            // a StartAnalysis in progress
+  bool analysis_pending_ = false;   // factor_ analysed but not yet counted and reported
+  bool analysis_ok_ = false;
+  double analysis_seconds_ = 0.0;
   int numeric_factorizations_ = 0;
 
   Reuse reuse_;

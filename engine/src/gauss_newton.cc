@@ -33,14 +33,10 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
   summary.minimizer = "gauss_newton";
 
   const FreeParameters free(problem);
-  // The evaluator's columns are exactly the free blocks' tangent coordinates, so the normal
-  // equations are over the optimization variables x.
-  ResidualEvaluator evaluator(problem, free, options.num_threads);
-  evaluator.SetGroups(groups);
   CholmodNormalEquations normal_equations(options.num_threads);
+  const bool sparsified_cg = options.linear_solver == SolverOptions::LinearSolver::kSparsifiedCg;
   CholmodNormalEquations::Reuse reuse;
   const char* reuse_override = std::getenv("FORMWORK_FACTORIZATION_REUSE");
-  const bool sparsified_cg = options.linear_solver == SolverOptions::LinearSolver::kSparsifiedCg;
   reuse.enabled = options.reuse_factorization && !sparsified_cg &&
                   !(reuse_override != nullptr && std::string(reuse_override) == "0");
   reuse.tolerance = options.linear_tolerance;
@@ -50,8 +46,22 @@ SolverSummary SolveGaussNewton(ceres::Problem& problem, const SolverOptions& opt
   }
   reuse.max_iterations = options.max_linear_iterations;
   normal_equations.SetReuse(reuse);
-  normal_equations.SetPattern(evaluator.num_columns(), evaluator.column_starts(),
-                              evaluator.row_indices(), evaluator.block_starts());
+  // The symbolic analysis of J^T J (METIS: 1.1 s on the 150k-vertex Loop bunny) needs only the
+  // pattern, so it starts on a thread of its own as soon as the evaluator has the pattern, and
+  // runs while the evaluator finishes its set-up and evaluates the initial point (0.4-0.6 s
+  // there, on both cores). The sparsified solve analyses its fallback only if a step needs it.
+  // FORMWORK_NO_EARLY_ANALYSIS=1 leaves the analysis to the first step (benchmarks).
+  auto start_analysis = [&](const ResidualEvaluator& pattern) {
+    normal_equations.SetPattern(pattern.num_columns(), pattern.column_starts(),
+                                pattern.row_indices(), pattern.block_starts());
+    if (!sparsified_cg && options.max_iterations > 0 && std::getenv("FORMWORK_NO_EARLY_ANALYSIS") == nullptr) {
+      normal_equations.StartAnalysis();
+    }
+  };
+  // The evaluator's columns are exactly the free blocks' tangent coordinates, so the normal
+  // equations are over the optimization variables x.
+  ResidualEvaluator evaluator(problem, free, options.num_threads, start_analysis);
+  evaluator.SetGroups(groups);
   // The inexact solve, and its preconditioner's pattern: the face energies' block pairs. The
   // exact factorization above is then only the fallback, analysed if a step first needs it.
   std::optional<SparsifiedCgNormalEquations> inexact;

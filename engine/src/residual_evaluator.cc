@@ -144,8 +144,9 @@ inline void AddGram(int rows, int ta, int tb, const double* a, const double* b, 
 
 }  // namespace
 
-ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParameters& free,
-                                     int num_threads)
+ResidualEvaluator::ResidualEvaluator(
+    ceres::Problem& problem, const FreeParameters& free, int num_threads,
+    const std::function<void(const ResidualEvaluator&)>& pattern_ready)
     : problem_(problem), free_(free) {
   // Columns: the tangent coordinates of the free blocks, in FreeParameters' order (the order
   // of x, d and the gradient everywhere in the solver).
@@ -293,6 +294,8 @@ ResidualEvaluator::ResidualEvaluator(ceres::Problem& problem, const FreeParamete
       }
     }
   }
+
+  if (pattern_ready) pattern_ready(*this);
 
   // Where each (a <= b) pair of a residual block's free parameters lands: for each column q
   // of the later block, the position of the earlier block's first row. Each block's share of

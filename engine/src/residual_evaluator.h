@@ -14,6 +14,7 @@
 #include <ceres/problem.h>
 
 #include <exception>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,7 +37,12 @@ class ResidualEvaluator {
   /// are the tangent coordinates of `free`, in its order. Evaluations use `num_threads`
   /// threads (>= 1), each over a fixed, contiguous range of residual blocks, so the sums are
   /// deterministic for a given thread count.
-  ResidualEvaluator(ceres::Problem& problem, const FreeParameters& free, int num_threads);
+  /// `pattern_ready` (optional) is called once, during construction, as soon as the pattern
+  /// accessors below are final and before the rest of the set-up (where each residual block's
+  /// Jacobian lands in J^T J), so that the caller can start work that needs only the pattern,
+  /// such as the symbolic analysis of J^T J, on another thread.
+  ResidualEvaluator(ceres::Problem& problem, const FreeParameters& free, int num_threads,
+                    const std::function<void(const ResidualEvaluator&)>& pattern_ready = {});
 
   /// Pattern of the upper triangle of J^T J in compressed-column form (CHOLMOD's stype = 1):
   /// `column_starts()` has num_columns() + 1 entries, the row indices of each column are sorted
