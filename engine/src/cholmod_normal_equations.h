@@ -8,9 +8,12 @@
 #pragma once
 
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <cholmod.h>
+
+#include "factorization_reuse_policy.h"
 
 namespace formwork {
 namespace internal {
@@ -33,6 +36,13 @@ class CholmodNormalEquations {
                   const std::vector<int>& row_indices,
                   const std::vector<int>& block_starts = {});
 
+  /// Starts the symbolic analysis of SetPattern's pattern (the fill-reducing ordering, 1 s of
+  /// METIS on the 150k-vertex Loop bunny) on a thread of its own, so that it overlaps with
+  /// what the caller does before the first Solve, which waits for it (without this call the
+  /// first Solve analyses). Until then only Solve, SolveFactorized, SetPattern and the
+  /// destructor may be called, and each of them waits for the analysis first.
+  void StartAnalysis();
+
   /// Reuse of the last factorization across Gauss-Newton steps (see Solve). Off by default.
   struct Reuse {
     bool enabled = false;
@@ -41,11 +51,16 @@ class CholmodNormalEquations {
     int min_blocks = 2000;
     /// Conjugate gradients stop when |A d - rhs| <= tolerance |rhs|.
     double tolerance = 1e-3;
-    /// CG iterations before giving up and factorizing A (CG also gives up once its estimated
-    /// work reaches half a factorization's).
+    /// CG iterations per step at most before giving up and factorizing A (the policy's own
+    /// budget, factorization_reuse_policy.h, is usually smaller).
     int max_iterations = 20;
   };
-  void SetReuse(const Reuse& reuse) { reuse_ = reuse; }
+  /// Sets the reuse options and forgets the reuse history (not the analysis).
+  void SetReuse(const Reuse& reuse) {
+    reuse_ = reuse;
+    policy_ = FactorizationReusePolicy(reuse.max_iterations);
+    factorized_values_.clear();
+  }
 
   struct Result {
     bool ok = false;
@@ -62,16 +77,18 @@ class CholmodNormalEquations {
   /// lambda grows from 1e-12 to 1e-6 times max diag(J^T J). `rhs` and `solution` have n
   /// entries. Returns a Result with ok = false if no lambda gives a finite solution.
   ///
-  /// With reuse enabled (SetReuse) and a factorization of an earlier matrix at hand, it first
-  /// solves J^T J d = rhs by conjugate gradients preconditioned with that factorization (the
-  /// Gauss-Newton matrix changes little from one step to the next, so CG converges in a few
-  /// iterations, each two triangular solves and one product with J^T J instead of a numeric
-  /// factorization). It factorizes the new matrix, as without reuse, when CG does not reach
-  /// the tolerance within max_iterations or half a factorization's estimated work (or its
-  /// mean contraction so far says it will not, 10x short), breaks down, or when the CG work since the last factorization reaches one factorization's (a
-  /// fresh preconditioner is then cheaper than slow CG). After k consecutive failed CG
-  /// attempts the next 2^(k-1) steps factorize directly. The work is estimated from flop counts, not timed, so the choice,
-  /// and the iterates, do not depend on the machine's load.
+  /// With reuse enabled (SetReuse) and a factorization of an earlier matrix at hand, it may
+  /// first solve J^T J d = rhs by conjugate gradients preconditioned with that factorization
+  /// (near convergence the Gauss-Newton matrix changes little from one step to the next, so
+  /// CG converges in a few iterations, each two triangular solves and one product with J^T J
+  /// instead of a numeric factorization). FactorizationReusePolicy decides whether, and with
+  /// how many iterations at most: only while J^T J is within 2% (Frobenius) of the factorized
+  /// matrix, and only as many iterations as the factorization's cycle costs per step on
+  /// average, estimated from flop counts (FactorizationsPerCgIteration). It factorizes the new
+  /// matrix, as without reuse, when CG is not tried, does not reach the tolerance within that
+  /// budget (or its mean contraction so far says it will not, 10x short), or breaks down;
+  /// after k consecutive failed attempts the next 2^(k-1) steps factorize directly. Nothing
+  /// is timed, so the choice, and the iterates, do not depend on the machine's load.
   Result Solve(const double* values, const double* rhs, double* solution);
 
   /// Solves with the factorization the last successful Solve computed (of its J^T J + lambda I)
@@ -96,6 +113,10 @@ class CholmodNormalEquations {
   static constexpr double kMinFlopsForBlasThreads = 1e9;
 
   cholmod_factor* Analyze(cholmod_sparse* jtj);
+  // The analysis of the pattern into factor_ (analysis_ok_, analysis_seconds_), on whichever
+  // thread runs it; FinishAnalysis waits for a StartAnalysis thread and counts the result.
+  void AnalyzePattern();
+  void FinishAnalysis();
   // The BLAS threads for this factorization's size (factorization_flops_ must be set).
   int BlasThreads() const;
   // Preconditioned CG on the caller's values; false if it did not converge.
@@ -116,16 +137,19 @@ class CholmodNormalEquations {
   std::vector<int> block_starts_;
   int num_threads_ = 1;
   int symbolic_factorizations_ = 0;
+  std::thread analysis_;            // a StartAnalysis in progress
+  bool analysis_pending_ = false;   // factor_ analysed but not yet counted and reported
+  bool analysis_ok_ = false;
+  double analysis_seconds_ = 0.0;
   int numeric_factorizations_ = 0;
 
   Reuse reuse_;
+  FactorizationReusePolicy policy_{Reuse{}.max_iterations};
+  // J^T J as last factorized (reuse only): the policy's measure of how far the factor is.
+  std::vector<double> factorized_values_;
   bool have_factor_ = false;           // factor_ holds a valid numeric factorization
-  double factorization_seconds_ = 0.0;  // what the last one took
-  int cg_iterations_ = 0;               // CG iterations since then
   double factorization_flops_ = 0.0;    // of one numeric factorization (CHOLMOD's estimate)
   double lnz_ = 0.0;                    // nnz(L)
-  int failures_ = 0;                    // consecutive CG failures
-  int skip_steps_ = 0;                  // steps left that factorize without trying CG
   // Reused CHOLMOD workspaces of the preconditioner solves (cholmod_solve2).
   cholmod_dense* solve_x_ = nullptr;
   cholmod_dense* solve_y_ = nullptr;
