@@ -45,8 +45,8 @@ Eigen::ArrayXd CurvatureTargets::SquaredDistance(const CurvatureTargets& curvatu
 }
 
 CurvatureTargets CurvatureTargets::NearestTo(const CurvatureTargets& curvatures) const {
-  if (!bounded()) return {kappa1, kappa2};
-  CurvatureTargets out{curvatures.kappa1, curvatures.kappa2};
+  if (!bounded()) return {kappa1, kappa2, {}, {}};
+  CurvatureTargets out{curvatures.kappa1, curvatures.kappa2, {}, {}};
   for (Eigen::Index v = 0; v < kappa1.size(); ++v) {
     out.kappa1[v] = std::clamp(out.kappa1[v], kappa1[v], kappa1_upper[v]);
     out.kappa2[v] = std::clamp(out.kappa2[v], kappa2[v], kappa2_upper[v]);
@@ -58,7 +58,7 @@ CurvatureTargets MeshCurvatureTargets(const Mesh& mesh, double radius) {
   CurvatureOptions options;
   options.radius = radius * AverageOneRingRadius(mesh);
   const PrincipalCurvatureField field = EstimatePrincipalCurvatures(mesh, options);
-  return {field.kappa1, field.kappa2};
+  return {field.kappa1, field.kappa2, {}, {}};
 }
 
 namespace {

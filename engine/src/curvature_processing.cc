@@ -34,7 +34,7 @@ CurvatureTargets CurvaturesAt(const Mesh& mesh, double absolute_radius) {
   CurvatureOptions options;
   options.radius = absolute_radius;
   const PrincipalCurvatureField field = EstimatePrincipalCurvatures(mesh, options);
-  return {field.kappa1, field.kappa2};
+  return {field.kappa1, field.kappa2, {}, {}};
 }
 
 }  // namespace
