@@ -110,6 +110,23 @@ class ScopedSerialOpenMp {
   int previous_ = 0;
 };
 
+// A CHOLMOD view, without values and without a copy, of the symmetric n x n pattern stored as
+// its upper triangle in sorted compressed columns `starts` / `rows` (which must outlive it).
+cholmod_sparse UpperPatternView(int n, std::vector<int>& starts, std::vector<int>& rows) {
+  cholmod_sparse view{};
+  view.nrow = view.ncol = static_cast<size_t>(n);
+  view.nzmax = rows.size();
+  view.p = starts.data();
+  view.i = rows.data();
+  view.stype = 1;
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_PATTERN;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
 }  // namespace
 
 bool CholmodNormalEquations::CannotConverge(int iterations, double relative_residual,
@@ -208,17 +225,7 @@ cholmod_factor* CholmodNormalEquations::Analyze(cholmod_sparse* jtj) {
       }
       starts[b + 1] = static_cast<int>(rows.size());
     }
-    cholmod_sparse graph{};
-    graph.nrow = graph.ncol = static_cast<size_t>(num_blocks);
-    graph.nzmax = rows.size();
-    graph.p = starts.data();
-    graph.i = rows.data();
-    graph.stype = 1;
-    graph.itype = CHOLMOD_INT;
-    graph.xtype = CHOLMOD_PATTERN;
-    graph.dtype = CHOLMOD_DOUBLE;
-    graph.sorted = 1;
-    graph.packed = 1;
+    cholmod_sparse graph = UpperPatternView(num_blocks, starts, rows);
     std::vector<int> block_order(static_cast<size_t>(num_blocks));
     if (cholmod_metis(&graph, nullptr, 0, 1, block_order.data(), &common_)) {
       std::vector<int> order;
@@ -242,17 +249,7 @@ cholmod_factor* CholmodNormalEquations::Analyze(cholmod_sparse* jtj) {
 void CholmodNormalEquations::AnalyzePattern() {
   const auto start = std::chrono::steady_clock::now();
   // The analysis reads the pattern only.
-  cholmod_sparse pattern{};
-  pattern.nrow = pattern.ncol = static_cast<size_t>(n_);
-  pattern.nzmax = row_indices_.size();
-  pattern.p = column_starts_.data();
-  pattern.i = row_indices_.data();
-  pattern.stype = 1;
-  pattern.itype = CHOLMOD_INT;
-  pattern.xtype = CHOLMOD_PATTERN;
-  pattern.dtype = CHOLMOD_DOUBLE;
-  pattern.sorted = 1;
-  pattern.packed = 1;
+  cholmod_sparse pattern = UpperPatternView(n_, column_starts_, row_indices_);
   factor_ = Analyze(&pattern);
   analysis_ok_ = factor_ != nullptr;
   if (analysis_ok_) {
@@ -302,21 +299,9 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
   Result result;
   const int n = n_;
   // A view of the caller's values on our pattern: upper triangle, symmetric (stype 1).
-  cholmod_sparse jtj{};
-  jtj.nrow = static_cast<size_t>(n);
-  jtj.ncol = static_cast<size_t>(n);
-  jtj.nzmax = row_indices_.size();
-  jtj.p = column_starts_.data();
-  jtj.i = row_indices_.data();
-  jtj.nz = nullptr;
+  cholmod_sparse jtj = UpperPatternView(n, column_starts_, row_indices_);
   jtj.x = const_cast<double*>(values);
-  jtj.z = nullptr;
-  jtj.stype = 1;
-  jtj.itype = CHOLMOD_INT;
   jtj.xtype = CHOLMOD_REAL;
-  jtj.dtype = CHOLMOD_DOUBLE;
-  jtj.sorted = 1;
-  jtj.packed = 1;
 
   // The BLAS and OpenMP threads follow the factorization's size, known after the analysis.
   std::optional<ScopedBlasThreads> blas_threads;

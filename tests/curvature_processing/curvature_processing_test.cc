@@ -699,24 +699,30 @@ double ClampBound(const Mesh& mesh) {
   return magnitudes[magnitudes.size() * 9 / 10];
 }
 
-TEST(CurvatureProcessing, BunnyClampCrossScaleEnhance) {
-  const Mesh& bunny = SmallBunny();
-  const std::vector<int> base = BunnyBase(bunny);
-  ASSERT_GT(base.size(), 20u);
-  std::cout << "decimated bunny00: " << bunny.num_vertices() << " vertices, " << base.size() << " fixed\n";
+// Table 3.1's three bunny rows on `bunny`: clamp to +-ClampBound, cross-scale from 4 one-ring
+// radii, enhance by the default amount.
+std::vector<Row> BunnyRows(const Mesh& bunny) {
   const double bound = ClampBound(bunny);
+  std::cout << "clamp interval [" << -bound << ", " << bound << "]\n";
   CurvatureFilter clamp = Make("clamp");
   clamp.min = -bound;
   clamp.max = bound;
   CurvatureFilter cross = Make("cross_scale");
   cross.radius = 4.0;
-  CurvatureFilter enhance = Make("enhance");
-  std::cout << "clamp interval [" << -bound << ", " << bound << "]\n";
+  return {{"bunny clamp", 0.821, {clamp}}, {"bunny cross-scale", 0.963, {cross}}, {"bunny enhance", 0.721, {Make("enhance")}}};
+}
+
+TEST(CurvatureProcessing, BunnyClampCrossScaleEnhance) {
+  const Mesh& bunny = SmallBunny();
+  const std::vector<int> base = BunnyBase(bunny);
+  ASSERT_GT(base.size(), 20u);
+  std::cout << "decimated bunny00: " << bunny.num_vertices() << " vertices, " << base.size() << " fixed\n";
+  const std::vector<Row> bunny_rows = BunnyRows(bunny);
   const std::vector<Expectation> rows = {
-      {{"bunny clamp", 0.821, {clamp}}, 0.9 * 0.821},
+      {bunny_rows[0], 0.9 * 0.821},
       // Measured 0.984; 0.896 while the base's unreachable targets were scored, 0.754 with
       // k_conf = 1 as well (clamp: 0.987 and 0.902).
-      {{"bunny cross-scale", 0.963, {cross}}, 0.9 * 0.963},
+      {bunny_rows[1], 0.9 * 0.963},
       // Below 0.9 of the thesis on the decimated bunny (measured 0.468; 0.420 with the base
       // scored, 0.267 with k_conf = 1; the full bunny's numbers are in
       // bench/curvature_bench.sh). The cause is a stall of the Gauss-Newton solve, not the
@@ -724,7 +730,7 @@ TEST(CurvatureProcessing, BunnyClampCrossScaleEnhance) {
       // iterations while max |J^T f| stays near 5,000, and sigma jumps with the mesh (10,000
       // vertices: 0.087) and with k_conf (1, 3, 30: 0.297, 0.378, 0.002); see
       // scripts/curvature_bunny_zones.py and BENCHMARKS.md.
-      {{"bunny enhance", 0.721, {enhance}}, 0.42},
+      {bunny_rows[2], 0.42},
   };
   for (const Expectation& e : rows) {
     const CurvatureProcessingResult result = RunRow(bunny, base, e.row);
@@ -741,19 +747,8 @@ TEST(CurvatureProcessing, BunnyRowsReachNineTenthsOfTheThesisOnBunny00) {
   const Mesh bunny = ReadMesh(std::string(FORMWORK_TEST_MESH_DIR) + "/bunny00.off");
   const std::vector<int> base = BunnyBase(bunny);
   ASSERT_GT(base.size(), 1000u);
-  const double bound = ClampBound(bunny);
-  CurvatureFilter clamp = Make("clamp");
-  clamp.min = -bound;
-  clamp.max = bound;
-  CurvatureFilter cross = Make("cross_scale");
-  cross.radius = 4.0;
-  CurvatureFilter enhance = Make("enhance");
-  std::cout << "bunny00: " << bunny.num_vertices() << " vertices, " << base.size() << " fixed, clamp interval ["
-            << -bound << ", " << bound << "]\n";
-  const std::vector<Row> rows = {{"bunny00 clamp", 0.821, {clamp}},
-                                 {"bunny00 cross-scale", 0.963, {cross}},
-                                 {"bunny00 enhance", 0.721, {enhance}}};
-  for (const Row& row : rows) {
+  std::cout << "bunny00: " << bunny.num_vertices() << " vertices, " << base.size() << " fixed\n";
+  for (const Row& row : BunnyRows(bunny)) {
     CurvatureProcessingSpec spec;
     CurvatureLayer layer;
     layer.filters = row.filters;
