@@ -80,13 +80,13 @@ struct SolverOptions {
   /// eps_F of 2.47: stop after the line search when |F_new - F| <= eps_F F (Ceres'
   /// function_tolerance has the same form).
   double function_tolerance = 1e-12;
-  /// Gauss-Newton: on problems with at least 2000 free parameter blocks, solve a step by CG
-  /// preconditioned with the last factorization when that should be cheaper than a new one:
-  /// the factorization costs at least 5 CG iterations (from flop counts), J^T J is within 2%
-  /// of the factorized matrix, and CG gets at most `max_linear_iterations` and the cycle's
-  /// average work per step since the factorization; else, or when CG does not reach
-  /// `linear_tolerance` within that, the new J^T J is factorized (docs/constraints.md; nothing
-  /// is timed, so the iterates do not depend on the load). The step is the Gauss-Newton step to
+  /// Gauss-Newton: on problems with at least 2000 free parameter blocks, solve each step's
+  /// normal equations by conjugate gradients preconditioned with the last numeric
+  /// factorization, and factorize the new J^T J only when CG does not reach
+  /// `linear_tolerance` within `max_linear_iterations` (or half a factorization's work), or
+  /// when the CG work since the last factorization reaches that factorization's (work from
+  /// flop counts, so the iterates do not depend on the load); after k consecutive failed CG
+  /// attempts the next 2^(k-1) steps factorize directly. The step is the Gauss-Newton step to
   /// the relative residual |J^T J d + J^T f| <= linear_tolerance |J^T f|, so the method (and
   /// the line search and stopping tests on it) is unchanged; only the work per step is.
   /// false: one factorization per step. FORMWORK_FACTORIZATION_REUSE=0 in the environment
