@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <optional>
 
-#include "factorization_reuse_policy.h"
 #include "symmetric_upper_product.h"
 
 namespace formwork {
@@ -173,8 +172,6 @@ void CholmodNormalEquations::SetPattern(int n, const std::vector<int>& column_st
   FinishAnalysis();
   if (factor_ != nullptr) cholmod_free_factor(&factor_, &common_);
   have_factor_ = false;
-  policy_.Reset();
-  factorized_values_.clear();
   n_ = n;
   column_starts_ = column_starts;
   row_indices_ = row_indices;
@@ -311,41 +308,44 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
     serial_openmp.emplace(true);
   }
   const int num_blocks = block_starts_.empty() ? n : static_cast<int>(block_starts_.size()) - 1;
-  // The reuse decision (factorization_reuse_policy.h) counts work and compares matrices, it
-  // never reads the clock, so a solve is deterministic whatever the load.
-  const bool reusing = reuse_.enabled && num_blocks >= reuse_.min_blocks;
-  if (reusing && have_factor_) {
-    const double change = RelativeChange(values, factorized_values_.data(),
-                                         static_cast<long long>(factorized_values_.size()));
-    const int budget = policy_.BeginStep(change);
-    const bool stats = std::getenv("FORMWORK_CHOLMOD_STATS") != nullptr;
-    if (budget == 0 && stats) {
-      std::fprintf(stderr,
-                   "cholmod: no CG with the last factorization (J^T J changed by %.3g, limit "
-                   "%.3g; cycle average %.1f CG iterations)\n",
-                   change, policy_.max_relative_change(), policy_.cycle_average());
+  // The reuse policy counts work, not wall time, so that a solve is deterministic whatever the
+  // load: one CG iteration (two triangular solves through L and one product with J^T J) is
+  // taken to cost kTriangularSlowdown times its flops against the factorization's flops, since
+  // the solves run at BLAS-2, memory-bound speed and the factorization at BLAS-3 speed (on
+  // bunny00: 1.32 GFlop factorized in about 0.35 s, CG iterations of 32 MFlop in 20-40 ms).
+  constexpr double kTriangularSlowdown = 3.0;
+  const double iteration_flops =
+      kTriangularSlowdown * (4.0 * lnz_ + 4.0 * static_cast<double>(row_indices_.size()) + 12.0 * n);
+  const int per_factorization =
+      iteration_flops > 0 ? static_cast<int>(factorization_flops_ / iteration_flops) : 0;
+  const bool skip = skip_steps_ > 0;
+  if (skip) --skip_steps_;
+  // One CG gets at most half a factorization's work, and is tried only while the CG work since
+  // the last factorization leaves that much below one factorization's: a fresh preconditioner
+  // is then cheaper than slow CG.
+  const int half = std::max(1, per_factorization / 2);
+  if (reuse_.enabled && have_factor_ && num_blocks >= reuse_.min_blocks && !skip &&
+      per_factorization - cg_iterations_ >= half) {
+    const int budget = std::min(reuse_.max_iterations, half);
+    const auto cg_start = std::chrono::steady_clock::now();
+    const bool solved = SolveByReuse(values, rhs, solution, budget, &result);
+    const double cg_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - cg_start).count();
+    cg_iterations_ += result.cg_iterations;
+    if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
+      std::fprintf(stderr, "cholmod: CG with the last factorization: %s after %d iterations, %.3f s\n",
+                   solved ? "converged" : "not converged", result.cg_iterations, cg_seconds);
     }
-    if (budget > 0) {
-      const auto cg_start = std::chrono::steady_clock::now();
-      const bool solved = SolveByReuse(values, rhs, solution, budget, &result);
-      policy_.Attempted(solved, result.cg_iterations);
-      if (stats) {
-        std::fprintf(stderr,
-                     "cholmod: CG with the last factorization: %s after %d of %d iterations, "
-                     "%.3f s (J^T J changed by %.3g)\n",
-                     solved ? "converged" : "not converged", result.cg_iterations, budget,
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - cg_start)
-                         .count(),
-                     change);
-      }
-      if (solved) {
-        result.ok = true;
-        result.factor_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return result;
-      }
-      // Not converged: factorize this matrix below (the CG time is still counted).
+    // After a failure the next 1, 2, 4, ... steps (consecutive failures) factorize directly.
+    failures_ = solved ? 0 : std::min(failures_ + 1, 10);
+    if (!solved) skip_steps_ = 1 << (failures_ - 1);
+    if (solved) {
+      result.ok = true;
+      result.factor_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return result;
     }
+    // Not converged: factorize this matrix below (the CG time is still counted).
   }
   if (factor_ == nullptr) {
     AnalyzePattern();
@@ -413,15 +413,11 @@ CholmodNormalEquations::Result CholmodNormalEquations::Solve(const double* value
     result.regularization = lambda;
     // The factor (of J^T J + lambda I) is the preconditioner of the next steps.
     have_factor_ = true;
-    if (reusing) {
-      factorized_values_.assign(values, values + row_indices_.size());
-      policy_.Factorized(FactorizationsPerCgIteration(
-          factorization_flops_, lnz_, static_cast<double>(row_indices_.size()), n));
-    }
+    factorization_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - factorize_start).count();
+    cg_iterations_ = 0;
     if (std::getenv("FORMWORK_CHOLMOD_STATS")) {
-      std::fprintf(stderr, "cholmod: numeric factorization %.3f s\n",
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                 factorize_start).count());
+      std::fprintf(stderr, "cholmod: numeric factorization %.3f s\n", factorization_seconds_);
     }
     break;
   }

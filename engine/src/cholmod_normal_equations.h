@@ -13,8 +13,6 @@
 
 #include <cholmod.h>
 
-#include "factorization_reuse_policy.h"
-
 namespace formwork {
 namespace internal {
 
@@ -51,16 +49,11 @@ class CholmodNormalEquations {
     int min_blocks = 2000;
     /// Conjugate gradients stop when |A d - rhs| <= tolerance |rhs|.
     double tolerance = 1e-3;
-    /// CG iterations per step at most before giving up and factorizing A (the policy's own
-    /// budget, factorization_reuse_policy.h, is usually smaller).
+    /// CG iterations before giving up and factorizing A (CG also gives up once its estimated
+    /// work reaches half a factorization's).
     int max_iterations = 20;
   };
-  /// Sets the reuse options and forgets the reuse history (not the analysis).
-  void SetReuse(const Reuse& reuse) {
-    reuse_ = reuse;
-    policy_ = FactorizationReusePolicy(reuse.max_iterations);
-    factorized_values_.clear();
-  }
+  void SetReuse(const Reuse& reuse) { reuse_ = reuse; }
 
   struct Result {
     bool ok = false;
@@ -77,18 +70,16 @@ class CholmodNormalEquations {
   /// lambda grows from 1e-12 to 1e-6 times max diag(J^T J). `rhs` and `solution` have n
   /// entries. Returns a Result with ok = false if no lambda gives a finite solution.
   ///
-  /// With reuse enabled (SetReuse) and a factorization of an earlier matrix at hand, it may
-  /// first solve J^T J d = rhs by conjugate gradients preconditioned with that factorization
-  /// (near convergence the Gauss-Newton matrix changes little from one step to the next, so
-  /// CG converges in a few iterations, each two triangular solves and one product with J^T J
-  /// instead of a numeric factorization). FactorizationReusePolicy decides whether, and with
-  /// how many iterations at most: only while J^T J is within 2% (Frobenius) of the factorized
-  /// matrix, and only as many iterations as the factorization's cycle costs per step on
-  /// average, estimated from flop counts (FactorizationsPerCgIteration). It factorizes the new
-  /// matrix, as without reuse, when CG is not tried, does not reach the tolerance within that
-  /// budget (or its mean contraction so far says it will not, 10x short), or breaks down;
-  /// after k consecutive failed attempts the next 2^(k-1) steps factorize directly. Nothing
-  /// is timed, so the choice, and the iterates, do not depend on the machine's load.
+  /// With reuse enabled (SetReuse) and a factorization of an earlier matrix at hand, it first
+  /// solves J^T J d = rhs by conjugate gradients preconditioned with that factorization (the
+  /// Gauss-Newton matrix changes little from one step to the next, so CG converges in a few
+  /// iterations, each two triangular solves and one product with J^T J instead of a numeric
+  /// factorization). It factorizes the new matrix, as without reuse, when CG does not reach
+  /// the tolerance within max_iterations or half a factorization's estimated work (or its
+  /// mean contraction so far says it will not, 10x short), breaks down, or when the CG work since the last factorization reaches one factorization's (a
+  /// fresh preconditioner is then cheaper than slow CG). After k consecutive failed CG
+  /// attempts the next 2^(k-1) steps factorize directly. The work is estimated from flop counts, not timed, so the choice,
+  /// and the iterates, do not depend on the machine's load.
   Result Solve(const double* values, const double* rhs, double* solution);
 
   /// Solves with the factorization the last successful Solve computed (of its J^T J + lambda I)
@@ -144,12 +135,13 @@ class CholmodNormalEquations {
   int numeric_factorizations_ = 0;
 
   Reuse reuse_;
-  FactorizationReusePolicy policy_{Reuse{}.max_iterations};
-  // J^T J as last factorized (reuse only): the policy's measure of how far the factor is.
-  std::vector<double> factorized_values_;
   bool have_factor_ = false;           // factor_ holds a valid numeric factorization
+  double factorization_seconds_ = 0.0;  // what the last one took
+  int cg_iterations_ = 0;               // CG iterations since then
   double factorization_flops_ = 0.0;    // of one numeric factorization (CHOLMOD's estimate)
   double lnz_ = 0.0;                    // nnz(L)
+  int failures_ = 0;                    // consecutive CG failures
+  int skip_steps_ = 0;                  // steps left that factorize without trying CG
   // Reused CHOLMOD workspaces of the preconditioner solves (cholmod_solve2).
   cholmod_dense* solve_x_ = nullptr;
   cholmod_dense* solve_y_ = nullptr;

@@ -9,10 +9,6 @@ formwork_add_gtest(sparsified_cg_test SOURCES sparsified_cg_test.cc
                    LIBRARIES formwork_ceres_headers formwork_cholmod)
 target_include_directories(sparsified_cg_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 add_dependencies(sparsified_cg_test energy_conformal energy_areal energy_curvature)
-# The factorization-reuse decision (engine/src) and CholmodNormalEquations following it.
-formwork_add_gtest(factorization_reuse_test SOURCES factorization_reuse_test.cc
-                   LIBRARIES formwork_cholmod)
-target_include_directories(factorization_reuse_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 # CholmodNormalEquations' symbolic analysis on a thread of its own (engine/src).
 formwork_add_gtest(cholmod_background_analysis_test SOURCES cholmod_background_analysis_test.cc
                    LIBRARIES formwork_cholmod)
